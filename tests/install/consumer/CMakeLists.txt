@@ -1,0 +1,6 @@
+cmake_minimum_required(VERSION 3.22)
+project(agp_consumer LANGUAGES CXX)
+find_package(agp REQUIRED)
+add_executable(consumer main.cpp)
+target_link_libraries(consumer PRIVATE agp::agp)
+set_target_properties(consumer PROPERTIES BUILD_RPATH "${agp_DIR}/../..")
