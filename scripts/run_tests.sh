@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The test command of the README and of CI: installs the Debian packages, builds the release
-# preset (tool at build/bin/agp) and runs the whole suite; then the same suite under
-# AddressSanitizer + UndefinedBehaviorSanitizer (skip with AGP_SKIP_ASAN=1).
+# preset (tool at build/bin/agp) and runs the whole suite. AGP_ASAN=1 also builds the asan
+# preset and runs the same suite under AddressSanitizer + UndefinedBehaviorSanitizer (off by
+# default: two full builds do not fit CI's 90 minutes on 2 cores).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install_deps.sh
@@ -11,7 +12,7 @@ if [ ! -d ../shared/data ]; then
 fi
 bash scripts/build.sh release
 ctest --preset release -j "$(nproc)"
-if [ "${AGP_SKIP_ASAN:-0}" != "1" ]; then
+if [ "${AGP_ASAN:-0}" = "1" ]; then
   bash scripts/build.sh asan
   ctest --preset asan -j "$(nproc)"
 fi

@@ -4,6 +4,7 @@
 #include <CLI/CLI.hpp>
 #include <functional>
 #include <memory>
+#include <string>
 
 namespace agp::cli {
 
@@ -14,5 +15,8 @@ using Runner = std::function<int()>;
 void add_check_command(CLI::App& app, Runner& run);  // check.cpp
 void add_model_command(CLI::App& app, Runner& run);  // model.cpp
 void add_mocap_command(CLI::App& app, Runner& run);  // mocap.cpp
+void add_plan_command(CLI::App& app, Runner& run);   // plan.cpp
+// `command_line` is recorded in the result files.
+void add_bench_command(CLI::App& app, Runner& run, const std::string& command_line);  // bench.cpp
 
 }  // namespace agp::cli

@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <exception>
 #include <iostream>
+#include <string>
 
 #include "agp/core/error.hpp"
 #include "agp/core/version.hpp"
@@ -17,6 +18,10 @@ int main(int argc, char** argv) {
   agp::cli::add_check_command(app, run);
   agp::cli::add_model_command(app, run);
   agp::cli::add_mocap_command(app, run);
+  agp::cli::add_plan_command(app, run);
+  std::string command_line = "agp";
+  for (int i = 1; i < argc; ++i) command_line += std::string(" ") + argv[i];
+  agp::cli::add_bench_command(app, run, command_line);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

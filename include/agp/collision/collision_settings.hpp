@@ -17,6 +17,10 @@ struct CollisionSettings {
   // configurations are disabled (MoveIt setup assistant); 0 keeps every non-adjacent pair.
   int self_collision_samples = 10000;
   std::uint64_t seed = 0;  // for that sampling
+  // Every robot sphere is grown by this much (metres) so that single-precision forward
+  // kinematics can never turn a true contact into a miss against a double-precision oracle
+  // (float FK error is about 1e-6 m over a 2 m chain).
+  double numeric_margin = 1e-5;
 
   void validate() const;  // throws agp::Error naming the offending field and value
 };

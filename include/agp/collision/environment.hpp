@@ -15,8 +15,17 @@ struct Obstacle {
   Geometry geometry;  // geometry.X_LG is the pose of the obstacle in the world, X_WO
 };
 
+// A contact the checker ignores (MoveIt's allowed collision matrix entry for a world object):
+// obstacle `obstacle` may touch the robot link or attached object named `link`, e.g. a table the
+// held object rests on, or the floor under the feet.
+struct AllowedContact {
+  std::string obstacle;
+  std::string link;
+};
+
 struct Environment {
   std::vector<Obstacle> obstacles;
+  std::vector<AllowedContact> allowed;  // names are checked when given to a checker
 
   // Convenience builders; sizes are checked (positive, finite) and the error names `name`.
   Obstacle& add_box(const std::string& name, const Vec3& size, const Iso3& X_WO);
@@ -34,7 +43,8 @@ struct AttachedObject {
   std::vector<int> touch_links;
 };
 
-// Checks a primitive's numbers (finite pose, positive finite sizes); throws naming `what`.
+// Checks a primitive's numbers (finite pose whose linear part is a rotation, positive finite
+// sizes; a capsule's length may be 0); throws naming `what` and the value.
 void validate_geometry(const Geometry& g, const std::string& what);
 
 }  // namespace agp

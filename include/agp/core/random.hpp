@@ -47,7 +47,8 @@ class Rng {
 
   // Uniform integer in [0, n), n > 0 (Lemire's multiply-shift; bias below 2^-64 * n).
   std::uint64_t uniform_index(std::uint64_t n) {
-    return static_cast<std::uint64_t>((static_cast<unsigned __int128>(next()) * n) >> 64);
+    __extension__ using U128 = unsigned __int128;  // GCC/Clang extension, silenced for -Wpedantic
+    return static_cast<std::uint64_t>((static_cast<U128>(next()) * n) >> 64);
   }
 
   // Standard normal deviate.

@@ -14,6 +14,7 @@
 #include <numbers>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "agp/core/types.hpp"
@@ -55,6 +56,10 @@ struct Joint {
   // axis of each in this joint's frame, so a configuration can be converted between the forms.
   std::vector<std::string> merged_from;
   std::vector<Vec3> merged_axes;
+  // Filled by Builder::finalize for the forward-kinematics fast path: the axis as +-1..3 when it
+  // is exactly +-x, +-y or +-z (0 otherwise), and whether the origin has no rotation.
+  std::int8_t axis_code = 0;
+  bool origin_rotation_identity = false;
 };
 
 enum class GeometryType : std::uint8_t { kBox, kSphere, kCylinder, kCapsule };
@@ -99,6 +104,12 @@ class Model {
   // Neutral configuration: 1-DoF joints at 0 clamped into limits, ball joints at identity.
   VecX neutral() const;
 
+  // Number of joints with coordinates (not fixed, not the dummy root joint).
+  int num_moving_joints() const;
+
+  // The same model with another pose of the root link in the world (a scenario's base pose).
+  Model with_base_pose(const Iso3& X_WRoot) const;
+
   // Builder interface used by loaders; validates and computes q indices in finalize().
   class Builder;
 
@@ -108,12 +119,16 @@ class Model {
   std::string source_;
   std::vector<Link> links_;
   std::vector<Joint> joints_;
+  // (name, link index) sorted by name, for find_link / find_joint.
+  std::vector<std::pair<std::string, int>> link_index_;
+  std::vector<std::pair<std::string, int>> joint_index_;
   int nq_ = 0;
   int nv_ = 0;
 };
 
 // Assembles a Model link by link (parents before children) and checks it: names unique, limits
-// ordered and finite, axes non-zero, sizes positive. Errors name the element.
+// ordered and finite, axes non-zero (normalised here), sizes positive, poses finite and rigid.
+// Errors name the element. Continuous joints get limits (-inf, +inf) whatever was given.
 class Model::Builder {
  public:
   explicit Builder(std::string name, std::string source = {});

@@ -1,0 +1,163 @@
+// agp bench: the same task sequence for every planner (thesis 2.4: 200 consecutive tasks),
+// learning planners starting from an empty experience; writes summary.json, tasks.csv,
+// report.md and time_per_task.svg (the thesis's figure 2.5).
+
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <sstream>
+
+#include "agp/collision/collision_checker.hpp"
+#include "agp/core/error.hpp"
+#include "agp/core/random.hpp"
+#include "agp/io/bench_results.hpp"
+#include "agp/io/scenario.hpp"
+#include "commands.hpp"
+#include "run_planners.hpp"
+
+namespace agp::cli {
+namespace {
+
+struct BenchOptions {
+  std::string scenario;
+  int tasks = 0;  // 0: the scenario's tasks.count
+  std::uint64_t seed = 0;
+  bool seed_given = false;
+  double time_limit_s = 5.0;
+  std::uint64_t max_iterations = 0;
+  double range = 1.0;
+  std::string planners = "rrtconnect,agp";
+  std::string out;
+  std::string command;
+  bool quiet = false;
+};
+
+std::vector<std::string> split_names(const std::string& s) {
+  std::vector<std::string> out;
+  std::stringstream ss(s);
+  std::string item;
+  while (std::getline(ss, item, ',')) {
+    if (!item.empty()) out.push_back(item);
+  }
+  return out;
+}
+
+void progress(const std::string& planner, int done, int total, bool tty) {
+  if (!tty) return;
+  const int width = 30;
+  const int filled = total > 0 ? done * width / total : width;
+  std::fprintf(stderr, "\r%-16s [%.*s%*s] %d/%d", planner.c_str(), filled,
+               "##############################", width - filled, "", done, total);
+  if (done == total) std::fprintf(stderr, "\n");
+  std::fflush(stderr);
+}
+
+int run_bench(const BenchOptions& o) {
+  AGP_DEMAND(o.time_limit_s > 0 && std::isfinite(o.time_limit_s),
+             "--time-limit must be a positive number of seconds, got " << o.time_limit_s);
+  AGP_DEMAND(o.range > 0 && std::isfinite(o.range), "--range must be > 0, got " << o.range);
+  const Scenario scenario = load_scenario(o.scenario);
+  const int n = o.tasks > 0 ? o.tasks : scenario.task_count;
+  AGP_DEMAND(n > 0, "--tasks must be positive, got " << o.tasks);
+  const std::uint64_t seed = o.seed_given ? o.seed : scenario.default_seed;
+  const auto names = split_names(o.planners);
+  AGP_DEMAND(!names.empty(), "--planners is empty");
+
+  // Generate the whole sequence first: every planner sees the same tasks, and task generation
+  // (IK, rejection sampling) is not charged to any planner.
+  std::vector<Task> tasks;
+  {
+    TaskGenerator generator(scenario);
+    tasks = generator.make_range(seed, 0, n);
+  }
+
+  BenchRun run;
+  run.scenario = scenario.name;
+  run.seed = seed;
+  run.tasks = n;
+  run.time_limit_s = o.time_limit_s;
+  run.machine = machine_description();
+  run.git_sha = git_revision();
+  run.command = o.command;
+  run.planners = names;
+  const bool tty = !o.quiet && isatty(fileno(stderr));
+
+  for (const auto& name : names) {
+    CollisionChecker checker(scenario.model, scenario.group, scenario.collision,
+                             scenario.disabled_collisions);
+    checker.set_attached(scenario.attached);
+    PlannerOptions po;
+    po.time_limit_s = o.time_limit_s;
+    po.max_iterations = o.max_iterations;
+    po.range = o.range;
+    po.db_path = (std::filesystem::path(o.out) / "agp_tasks.db").string();
+    po.fresh_db = true;
+    po.durable_db = false;  // WAL + synchronous=NORMAL: consistent, no fsync per insert
+    std::filesystem::create_directories(o.out);
+    auto planner = make_planner(name, scenario, checker, po);
+    for (int i = 0; i < n; ++i) {
+      const Task& task = tasks[static_cast<std::size_t>(i)];
+      checker.set_environment(task.environment);
+      const std::uint64_t task_seed = Rng::derive(seed, static_cast<std::uint64_t>(i)).next();
+      QueryOutcome q = planner->solve(task, task_seed);
+      BenchRecord r;
+      r.task = i;
+      r.planner = name;
+      r.status = q.status;
+      r.time_s = q.time_s;
+      r.collision_checks = q.collision_checks;
+      r.nodes = q.nodes;
+      r.iterations = q.iterations;
+      r.path_length_joint = q.path_length_joint;
+      if (q.status == PlanStatus::kSolved)
+        r.path_length_ee_m = end_effector_path_length(scenario, checker.space(), q.path,
+                                                      checker.edge_resolution());
+      r.db_entries = q.db_entries;
+      r.used_example = q.used_example;
+      run.records.push_back(r);
+      if (q.status == PlanStatus::kInvalidStart || q.status == PlanStatus::kInvalidGoal ||
+          q.status == PlanStatus::kInvalidInput)
+        std::cerr << "\nagp bench: " << name << " task " << i << ": " << to_string(q.status)
+                  << ": " << q.message << "\n";
+      progress(name, i + 1, n, tty);
+    }
+  }
+  write_bench_outputs(run, o.out);
+  const auto sums = summarize(run);
+  std::printf("%-16s %8s %12s %10s %10s %10s %12s %10s\n", "planner", "solved", "total_s",
+              "median_ms", "p99_ms", "max_ms", "checks/task", "db");
+  for (const auto& s : sums)
+    std::printf("%-16s %4d/%-3d %12.3f %10.3f %10.3f %10.3f %12.0f %10llu\n", s.planner.c_str(),
+                s.solved, s.tasks, s.total_time_s, s.median_ms, s.p99_ms, s.max_ms,
+                s.mean_collision_checks, static_cast<unsigned long long>(s.db_entries));
+  std::printf("results in %s\n", o.out.c_str());
+  return 0;
+}
+
+}  // namespace
+
+void add_bench_command(CLI::App& app, Runner& run, const std::string& command_line) {
+  auto o = std::make_shared<BenchOptions>();
+  o->command = command_line;
+  auto* sub = app.add_subcommand(
+      "bench", "Run the same task sequence with several planners and write summary.json, "
+               "tasks.csv, report.md and time_per_task.svg");
+  sub->add_option("--scenario", o->scenario, "Scenario file (YAML)")->required()->check(CLI::ExistingFile);
+  sub->add_option("--tasks", o->tasks, "Number of consecutive tasks (default: the scenario's)");
+  sub->add_option("--seed", o->seed, "Task sequence seed (default: the scenario's)")
+      ->each([o](const std::string&) { o->seed_given = true; });
+  sub->add_option("--time-limit", o->time_limit_s, "Seconds per task (thesis: 5)");
+  sub->add_option("--max-iterations", o->max_iterations, "Iteration budget per task (0: none)");
+  sub->add_option("--range", o->range, "Extension step in the configuration-space metric");
+  std::string help = "Comma-separated planners:";
+  for (const auto& p : known_planners()) help += " " + p;
+  sub->add_option("--planners", o->planners, help);
+  sub->add_option("--out", o->out, "Output folder")->required();
+  sub->add_flag("--quiet", o->quiet, "No progress bar");
+  sub->callback([&run, o] { run = [o] { return run_bench(*o); }; });
+}
+
+}  // namespace agp::cli

@@ -1,0 +1,63 @@
+#pragma once
+// The planners `agp plan` and `agp bench` can run, behind one interface chosen once per run
+// (one virtual call per query, never per state): rrtconnect, agp, and the OMPL peers.
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "agp/collision/collision_checker.hpp"
+#include "agp/io/scenario.hpp"
+#include "agp/planning/path.hpp"
+#include "agp/core/status.hpp"
+
+namespace agp::cli {
+
+struct QueryOutcome {
+  PlanStatus status = PlanStatus::kInvalidInput;
+  std::string message;
+  double time_s = 0.0;
+  std::uint64_t collision_checks = 0;
+  std::uint64_t nodes = 0;
+  std::uint64_t iterations = 0;
+  Path raw_path;
+  Path path;
+  double path_length_joint = 0.0;
+  std::uint64_t db_entries = 0;
+  bool used_example = false;
+};
+
+struct PlannerOptions {
+  double time_limit_s = 5.0;
+  std::uint64_t max_iterations = 0;
+  double range = 1.0;
+  std::string db_path;      // agp: SQLite file ("" or ":memory:" for a transient database)
+  bool fresh_db = false;    // agp: delete the file first (benchmarks start from empty)
+  bool durable_db = true;   // agp: synchronous=FULL
+};
+
+class QueryPlanner {
+ public:
+  virtual ~QueryPlanner() = default;
+  virtual const std::string& name() const = 0;
+  // The checker's environment is already set to the task's.
+  virtual QueryOutcome solve(const Task& task, std::uint64_t seed) = 0;
+};
+
+// Known names: rrtconnect, agp, ompl-rrtconnect, ompl-lightning, ompl-thunder (the OMPL ones
+// only when built with OMPL). Throws agp::Error for an unknown name.
+std::unique_ptr<QueryPlanner> make_planner(const std::string& name, const Scenario& scenario,
+                                           CollisionChecker& checker,
+                                           const PlannerOptions& options);
+std::vector<std::string> known_planners();
+
+// Tool-frame travel along a path, metres, with edges densified at the checker's resolution.
+double end_effector_path_length(const Scenario& scenario, const ConfigSpace& space,
+                                const Path& path, double resolution);
+
+// Machine description (CPU model, cores) and the source tree's git revision, for result files.
+std::string machine_description();
+std::string git_revision();
+
+}  // namespace agp::cli

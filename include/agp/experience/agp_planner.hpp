@@ -1,0 +1,198 @@
+#pragma once
+// The Attractor Guided Planner, Algorithm 1 of Jiang 2007 (thesis 2.3.1):
+//
+//   1: attractors    <- DBPICKTASK(c_init, c_goal, obstacles)      task_comparison, TaskIndex
+//   2: solution_path <- GUIDEDPLANNING(c_init, c_goal, attractors) guided_planning (Algorithm 2)
+//   3: current_task  <- ATTRACTOREXTRACTION(solution_path)          attractor_extraction
+//   4: DBINSERTTASK(current_task)                                   TaskDatabase, conciseness rule
+//   5: return solution_path
+//
+// Line 1 finds no example when the database is empty or the closest task is farther than
+// TaskComparisonSettings::max_distance; line 2 is then plain RRT-Connect (Algorithm 2, line 2).
+// Line 3 runs on the raw path (thesis 2.4). Line 4 follows the conciseness rule below.
+//
+// Conciseness rule (thesis 2.3.1: "to keep the database concise ... tasks that are generated
+// from scratch always have the priority to be stored"):
+//   * a task that was not solved is never stored;
+//   * a task planned from scratch (no example close enough) is always stored: by construction
+//     it is farther than max_distance from every stored task, so it covers new ground;
+//   * a guided task is stored only when its example was far, i.e. dist(T, T') >
+//     guided_insert_fraction * max_distance (default 0.5): the new task then lies in the outer
+//     half of its example's neighbourhood and gives its own neighbours a closer example. Tasks
+//     close to their example are not stored: their attractors are, largely, the example's
+//     again (they were sampled around them) and would only duplicate it;
+//   * with max_entries > 0 nothing is stored once the database holds that many tasks.
+// The database therefore grows like a covering of the tasks seen at the scale of max_distance,
+// not like the number of queries (measured in tests/experience/agp_planner_test.cpp and by
+// `agp bench`, which reports db_entries).
+
+#include <chrono>
+#include <cmath>
+#include <cstdint>
+#include <string>
+#include <string_view>
+#include <utility>
+#include <vector>
+
+#include "agp/collision/environment.hpp"
+#include "agp/core/error.hpp"
+#include "agp/core/types.hpp"
+#include "agp/experience/attractor_extraction.hpp"
+#include "agp/experience/guided_planning.hpp"
+#include "agp/experience/task.hpp"
+#include "agp/experience/task_comparison.hpp"
+#include "agp/experience/task_database.hpp"
+#include "agp/model/config_space.hpp"
+#include "agp/model/data.hpp"
+#include "agp/model/group.hpp"
+#include "agp/model/model.hpp"
+#include "agp/planning/concepts.hpp"
+#include "agp/planning/path.hpp"
+#include "agp/planning/planner_result.hpp"
+#include "agp/planning/tree_search.hpp"
+
+namespace agp {
+
+struct ConcisenessSettings {
+  // Guided tasks are stored when their distance to the example exceeds this fraction of
+  // TaskComparisonSettings::max_distance. Values >= 1 store scratch tasks only.
+  double guided_insert_fraction = 0.5;
+  // Cap on the number of stored tasks (0: none). When full, nothing more is stored.
+  std::size_t max_entries = 0;
+  void validate() const;
+};
+
+struct AgpSettings {
+  TaskComparisonSettings comparison;
+  AttractorExtractionSettings extraction;
+  GuidedPlanningSettings planning;  // includes the RRT-Connect settings and the seed
+  ConcisenessSettings conciseness;
+  std::string scenario;  // stored with every task (provenance)
+  void validate() const;  // throws agp::Error naming the field
+};
+
+// What line 4 did with the task.
+enum class InsertDecision : std::uint8_t {
+  kInsertedScratch,   // planned from scratch: stored (priority)
+  kInsertedNovel,     // guided, example far enough: stored
+  kSkippedUnsolved,   // not solved: nothing to store
+  kSkippedSimilar,    // guided, close to its example: not stored (conciseness)
+  kSkippedFull,       // max_entries reached
+  kSkippedReadOnly,   // the database is read-only
+  kFailed,            // the database refused the write (db_error says why); nothing stored
+};
+std::string_view to_string(InsertDecision d);
+
+struct AgpResult {
+  PlannerResult plan;  // of guided planning (or RRT-Connect without an example)
+  ExampleMatch example;  // line 1; example.found() == false: planned from scratch
+  std::int64_t example_id = 0;
+  int example_attractors = 0;    // attractors handed to guided planning
+  AttractorExtraction extraction;  // line 3 (empty when not solved)
+  InsertDecision decision = InsertDecision::kSkippedUnsolved;
+  std::int64_t inserted_id = 0;
+  std::string db_error;
+  std::size_t db_entries = 0;  // tasks in the database after this query
+  double pick_time_s = 0.0, extract_time_s = 0.0, insert_time_s = 0.0;
+
+  bool solved() const { return plan.solved(); }
+  bool guided() const { return example.found(); }
+  bool inserted() const {
+    return decision == InsertDecision::kInsertedScratch || decision == InsertDecision::kInsertedNovel;
+  }
+};
+
+// Line 4's rule, on its own (see the header comment).
+InsertDecision insertion_decision(bool solved, const ExampleMatch& example, std::size_t db_size,
+                                  bool db_writable, const TaskComparisonSettings& comparison,
+                                  const ConcisenessSettings& conciseness);
+
+class AgpPlanner {
+ public:
+  // `model` and `group` must outlive the planner and be the ones the database was opened for
+  // (checked by signature). The planner plans in the database's configuration space.
+  AgpPlanner(const Model& model, const Group& group, TaskDatabase& database, AgpSettings settings);
+
+  const AgpSettings& settings() const { return settings_; }
+  AgpSettings& settings() { return settings_; }
+  const ConfigSpace& space() const { return database_.index().space(); }
+  TaskDatabase& database() { return database_; }
+
+  // Algorithm 1 for one task. `checker` must be set to `environment` (the obstacles of this
+  // task) by the caller; `seed` replaces settings.planning.planner.seed for this query. Never
+  // throws on a bad query: the status says what was wrong.
+  template <ValidityChecker C>
+  AgpResult plan(C& checker, const Environment& environment, ConfigView start, ConfigView goal,
+                 std::uint64_t seed);
+
+ private:
+  using Clock = std::chrono::steady_clock;
+  static double seconds_since(Clock::time_point t0) {
+    return std::chrono::duration<double>(Clock::now() - t0).count();
+  }
+  bool query_usable(ConfigView start, ConfigView goal) const;
+  // Line 3 (FK part) and the record of line 4.
+  TaskRecord make_record(ConfigView start, ConfigView goal, LocalObstacles obstacles,
+                         const Path& raw_path, const AttractorExtraction& extraction,
+                         const ExampleMatch& example);
+  void insert(AgpResult& result, TaskRecord record);
+
+  const Model& model_;
+  const Group& group_;
+  TaskDatabase& database_;
+  AgpSettings settings_;
+  Data data_;
+  DefaultWorkspace<ConfigSpace> workspace_;  // reused across queries
+  Path attractors_;                          // the example's attractors, as a Path
+};
+
+template <ValidityChecker C>
+AgpResult AgpPlanner::plan(C& checker, const Environment& environment, ConfigView start,
+                           ConfigView goal, std::uint64_t seed) {
+  AgpResult result;
+  GuidedPlanningSettings planning = settings_.planning;
+  planning.planner.seed = seed;
+  const ConfigSpace& cs = space();
+  attractors_.reset(static_cast<std::size_t>(cs.nq()));
+
+  // Line 1: DBPICKTASK. A query the planner will refuse (wrong size, not finite) skips it.
+  LocalObstacles obstacles;
+  const bool usable = query_usable(start, goal);
+  if (usable) {
+    const auto t0 = Clock::now();
+    obstacles = relevant_obstacles(model_, group_, data_, environment, start, goal,
+                                   database_.frames());
+    result.example = database_.pick(start, goal, obstacles, settings_.comparison);
+    if (result.example.found()) {
+      const TaskRecord& ex = database_.index().record(static_cast<std::size_t>(result.example.index));
+      result.example_id = ex.id;
+      result.example_attractors = ex.num_attractors();
+      for (int i = 0; i < ex.num_attractors(); ++i) attractors_.push_back(ex.attractor(i));
+    }
+    result.pick_time_s = seconds_since(t0);
+  }
+
+  // Line 2: GUIDEDPLANNING (plain RRT-Connect when attractors_ is empty).
+  result.plan = guided_plan(cs, checker, start, goal, attractors_, planning, workspace_);
+
+  // Line 3: ATTRACTOREXTRACTION on the raw path.
+  if (result.plan.solved()) {
+    const auto t0 = Clock::now();
+    const std::vector<Vec3> p_WE = wrist_path(model_, group_, result.plan.raw_path, data_);
+    result.extraction = extract_attractors(result.plan.raw_path, p_WE, checker, settings_.extraction);
+    result.extract_time_s = seconds_since(t0);
+  }
+
+  // Line 4: DBINSERTTASK under the conciseness rule.
+  result.decision = insertion_decision(result.plan.solved(), result.example, database_.size(),
+                                       database_.writable(), settings_.comparison,
+                                       settings_.conciseness);
+  if (result.inserted()) {
+    insert(result, make_record(start, goal, std::move(obstacles), result.plan.raw_path,
+                               result.extraction, result.example));
+  }
+  result.db_entries = database_.size();
+  return result;  // line 5
+}
+
+}  // namespace agp

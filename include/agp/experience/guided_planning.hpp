@@ -1,0 +1,274 @@
+#pragma once
+// Guided planning, thesis 2.3.4, Algorithm 2 (AGPPLANNER): a bidirectional RRT whose samples are
+// drawn from dynamic Gaussians centred on the attractors of a similar, previously solved task.
+// Line numbers of Algorithm 2 are given in the comments of guided_plan().
+//
+// Reading of the algorithm (and the choices the thesis leaves open, all settings below):
+//  * Both trees are guided: the start tree takes the attractors in order, the goal tree in
+//    reverse order (2.3.4, after Algorithm 2). Each tree has its own current attractor and
+//    radius; "Swap Trinit and Trgoal" (line 26) swaps them along with the trees, so lines 8-25
+//    always act on the tree of this iteration, T1.
+//  * SAMPLE(a, r) (line 8): a itself when r = 0, uniform when r = inf, else
+//    space.sample_gaussian(a, sigma = r).
+//  * INTERPOLATIONVALID(c1, c2) (line 11): the straight edge between the closest node of each
+//    tree to the sample, checked with the checker's is_motion_valid, every iteration. A pair
+//    that failed is not checked again while the nearest pair stays the same (the answer could
+//    not change), which saves checks when the sampler keeps returning an attractor.
+//  * NODEEXPANSION(c1, crand, e) (line 14): one EXTEND step of at most `range` (the RRT's).
+//  * INCREASE(radius) (line 16): "small at first and then gradually increase": 0 -> radius_first,
+//    then multiplied by radius_factor (default) or incremented by radius_increment.
+//  * threshold1 (line 17) and threshold2 (line 22) are space-metric distances (radians for a
+//    joint space). The thesis asks that uniform sampling start (threshold1) before a blocked
+//    attractor is counted as reached (threshold2): with the defaults, 9 failed expansions make
+//    the Gaussian uniform while the tree must come within 0.25 rad of the attractor to move on.
+//  * Line 21, "closest node to a1 in T1", is kept incrementally: trees only grow, so only new
+//    nodes can come closer; it is recomputed by one nearest-neighbour query when the attractor
+//    changes (or nodes are pruned). Same result as a query per iteration.
+//  * Past the last attractor (the thesis does not say): by default the tree aims at the other
+//    tree's root (c_goal for the start tree, c_init for the goal tree), the end of the path the
+//    attractors describe; then it samples uniformly. AfterLastAttractor::kUniform goes uniform
+//    at once.
+//  * An empty attractor list is plain RRT-Connect (line 2).
+// Found paths are re-validated at the fine resolution and post-processed as RRT-Connect's
+// (agp/planning/tree_search.hpp); the raw path is kept for attractor extraction (thesis 2.4).
+
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <span>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "agp/core/random.hpp"
+#include "agp/core/types.hpp"
+#include "agp/planning/concepts.hpp"
+#include "agp/planning/path.hpp"
+#include "agp/planning/planner_result.hpp"
+#include "agp/planning/planner_settings.hpp"
+#include "agp/planning/rrt_connect.hpp"
+#include "agp/planning/tree_search.hpp"
+
+namespace agp {
+
+enum class RadiusGrowth : std::uint8_t { kMultiplicative, kAdditive };
+enum class AfterLastAttractor : std::uint8_t { kOtherRoot, kUniform };
+
+struct GuidedPlanningSettings {
+  PlannerSettings planner;  // range, limits, seed, post-processing, validation
+  RadiusGrowth radius_growth = RadiusGrowth::kMultiplicative;
+  double radius_first = 0.05;     // first radius after a failed expansion from radius 0
+  double radius_factor = 1.5;     // kMultiplicative: radius *= factor (> 1)
+  double radius_increment = 0.1;  // kAdditive: radius += increment (> 0)
+  double threshold1 = 1.0;        // radius above which sampling is uniform (line 17)
+  double threshold2 = 0.25;       // attractor reached: next attractor (line 22)
+  AfterLastAttractor after_last = AfterLastAttractor::kOtherRoot;
+
+  std::string problem() const {
+    std::ostringstream os;
+    const std::string p = planner.problem();
+    if (!p.empty()) {
+      os << p;
+    } else if (!(std::isfinite(radius_first) && radius_first > 0.0)) {
+      os << "radius_first must be finite and > 0, got " << radius_first;
+    } else if (radius_growth == RadiusGrowth::kMultiplicative &&
+               !(std::isfinite(radius_factor) && radius_factor > 1.0)) {
+      os << "radius_factor must be finite and > 1, got " << radius_factor;
+    } else if (radius_growth == RadiusGrowth::kAdditive &&
+               !(std::isfinite(radius_increment) && radius_increment > 0.0)) {
+      os << "radius_increment must be finite and > 0, got " << radius_increment;
+    } else if (!(threshold1 >= 0.0)) {  // +inf allowed: never uniform
+      os << "threshold1 must be >= 0, got " << threshold1;
+    } else if (!(std::isfinite(threshold2) && threshold2 > 0.0)) {
+      os << "threshold2 must be finite and > 0, got " << threshold2;
+    }
+    return os.str();
+  }
+  void validate() const {
+    const std::string p = problem();
+    AGP_DEMAND(p.empty(), "guided planning settings: " << p);
+  }
+};
+
+namespace internal {
+
+// The guidance state of one tree: its attractor sequence and where it is in it.
+struct TreeGuide {
+  Path targets;             // attractors in this tree's order (+ the other root, see above)
+  std::size_t current = 0;  // index in targets; == targets.size() when exhausted
+  double radius = 0.0;      // radius1 of Algorithm 2 for this tree
+  double best_sq = std::numeric_limits<double>::infinity();  // line 21, squared
+
+  bool active() const { return current < targets.size(); }
+  ConfigView attractor() const { return targets[current]; }
+};
+
+}  // namespace internal
+
+// Algorithm 2. `attractors` holds k configurations of the space (a Path used as a list).
+template <Space S, ValidityChecker C, class NN>
+PlannerResult guided_plan(const S& space, C& checker, ConfigView start, ConfigView goal,
+                          const Path& attractors, const GuidedPlanningSettings& settings,
+                          PlannerWorkspace<NN>& ws) {
+  const PlannerSettings& ps = settings.planner;
+  QueryRecorder<C> rec(checker, ps.seed);
+  std::string message;
+  {
+    const std::string p = settings.problem();
+    if (!p.empty()) return rec.fail(PlanStatus::kInvalidInput, "invalid settings: " + p);
+  }
+  // Line 2: no attractors, plain RRT-Connect (which validates the query itself).
+  if (attractors.empty()) return rrt_connect(space, checker, start, goal, ps, ws);
+
+  if (auto bad = check_query(space, checker, start, goal, ps, message))
+    return rec.fail(*bad, std::move(message));
+  const auto nq = static_cast<std::size_t>(space.nq());
+  if (attractors.nq() != nq) {
+    std::ostringstream os;
+    os << "attractors have " << attractors.nq() << " values, the space " << nq;
+    return rec.fail(PlanStatus::kInvalidInput, os.str());
+  }
+  for (std::size_t i = 0; i < attractors.size(); ++i) {
+    if (!space.is_finite(attractors[i]) || !space.within_limits(attractors[i])) {
+      std::ostringstream os;
+      os << "attractor " << i << " is not finite or out of the joint limits";
+      return rec.fail(PlanStatus::kInvalidInput, os.str());
+    }
+  }
+
+  // Lines 3-6: the start tree aims at the first attractor, the goal tree at the last; radii 0.
+  internal::TreeGuide guide[2];
+  for (int t = 0; t < 2; ++t) {
+    guide[t].targets.reset(nq);
+    guide[t].targets.reserve(attractors.size() + 1);
+  }
+  for (std::size_t i = 0; i < attractors.size(); ++i) {
+    guide[0].targets.push_back(attractors[i]);
+    guide[1].targets.push_back(attractors[attractors.size() - 1 - i]);
+  }
+  if (settings.after_last == AfterLastAttractor::kOtherRoot) {
+    guide[0].targets.push_back(goal);
+    guide[1].targets.push_back(start);
+  }
+
+  const double fine_resolution = ps.validation.fine_resolution(checker);
+  const double threshold2_sq = settings.threshold2 * settings.threshold2;
+  const double kInf = std::numeric_limits<double>::infinity();
+  const Deadline deadline(ps.time_limit_s, ps.max_iterations);
+  Rng rng(ps.seed);
+  ws.reset(space, start, goal, ps.reserve_nodes);
+  PlannerStats& stats = rec.result().stats;
+  const auto& metric = ws.nearest[0].metric();  // squared space distance
+  for (int t = 0; t < 2; ++t)
+    guide[t].best_sq = ws.nearest[t].nearest(ws.trees[t], guide[t].attractor()).distance_squared;
+  const ConfigSpan c_rand(ws.q_sample);
+  const ConfigSpan q_new(ws.q_new);
+  NodeIndex failed_pair[2] = {kNoParent, kNoParent};  // last pair (start tree, goal tree) failed
+
+  int t1 = 0;  // the tree of this iteration (line 26 swaps it)
+  std::uint64_t iteration = 0;
+  // Line 7.
+  for (; !deadline.expired(iteration); ++iteration, t1 = 1 - t1) {
+    const int t2 = 1 - t1;
+    internal::TreeGuide& g = guide[t1];
+    // Line 8: c_rand <- SAMPLE(a1, radius1).
+    if (!g.active() || g.radius == kInf) {
+      space.sample_uniform(rng, c_rand);
+    } else if (g.radius == 0.0) {
+      const ConfigView a = g.attractor();
+      std::copy(a.begin(), a.end(), c_rand.begin());
+    } else {
+      space.sample_gaussian(rng, g.attractor(), g.radius, c_rand);
+    }
+    // Lines 9-10: the closest node of each tree to the sample.
+    const NodeIndex c1 = ws.nearest[t1].nearest(ws.trees[t1], ConfigView(c_rand)).index;
+    const NodeIndex c2 = ws.nearest[t2].nearest(ws.trees[t2], ConfigView(c_rand)).index;
+    // Lines 11-13: if the straight edge between them is valid, MAKEPATH.
+    const NodeIndex n0 = t1 == 0 ? c1 : c2;  // node in the start tree
+    const NodeIndex n1 = t1 == 0 ? c2 : c1;  // node in the goal tree
+    ++stats.interpolation_tests;
+    if (!(n0 == failed_pair[0] && n1 == failed_pair[1]) && !is_rejected_bridge(ws, n0, n1)) {
+      const ConfigView q0 = ws.trees[0].config(n0);
+      const ConfigView q1 = ws.trees[1].config(n1);
+      if (checker.is_motion_valid(q0, q1)) {
+        const bool same = space.distance(q0, q1) == 0.0;
+        assemble_path(ws, n0, n1, same);
+        if (validate_candidate(space, checker, ws, n0, n1, same, fine_resolution, stats)) {
+          rec.end_search(ws, iteration + 1);
+          return rec.solve(space, checker, ws.path, ps, fine_resolution);
+        }
+        // A pruned subtree may have held the node closest to an attractor (line 21).
+        for (int t = 0; t < 2; ++t)
+          if (guide[t].active())
+            guide[t].best_sq =
+                ws.nearest[t].nearest(ws.trees[t], guide[t].attractor()).distance_squared;
+      } else {
+        failed_pair[0] = n0;
+        failed_pair[1] = n1;
+      }
+    }
+    // Line 14: c_exp <- NODEEXPANSION(c1, c_rand, e).
+    const ExtendResult exp = extend(space, checker, ws.trees[t1], ws.nearest[t1], c1,
+                                    ConfigView(c_rand), ps.range, q_new);
+    if (exp.status == ExtendStatus::kTrapped) {
+      // Lines 15-20: INCREASE(radius1); uniform past threshold1.
+      if (g.active() && g.radius != kInf) {
+        ++stats.radius_increases;
+        if (g.radius == 0.0) {
+          g.radius = settings.radius_first;
+        } else if (settings.radius_growth == RadiusGrowth::kMultiplicative) {
+          g.radius *= settings.radius_factor;
+        } else {
+          g.radius += settings.radius_increment;
+        }
+        if (g.radius > settings.threshold1) g.radius = kInf;
+      }
+    } else if (g.active() && exp.node != c1) {
+      // Line 21 (incremental): only the new node can be closer to a1 than before.
+      const double d_sq = metric.distance_squared(ws.trees[t1].config(exp.node).data(),
+                                                  g.attractor().data(), g.best_sq);
+      if (d_sq < g.best_sq) g.best_sq = d_sq;
+    }
+    // Lines 22-25: close enough to a1, move on to the next attractor with radius 0.
+    if (g.active() && g.best_sq < threshold2_sq) {
+      ++g.current;
+      ++stats.attractor_switches;
+      g.radius = 0.0;
+      g.best_sq =
+          g.active() ? ws.nearest[t1].nearest(ws.trees[t1], g.attractor()).distance_squared : kInf;
+    }
+    // Line 26: swap the trees (the loop's t1 = 1 - t1).
+  }
+  rec.end_search(ws, iteration);
+  return rec.timeout();  // line 28
+}
+
+template <Space S, ValidityChecker C>
+PlannerResult guided_plan(const S& space, C& checker, ConfigView start, ConfigView goal,
+                          const Path& attractors, const GuidedPlanningSettings& settings) {
+  DefaultWorkspace<S> ws;
+  return guided_plan(space, checker, start, goal, attractors, settings, ws);
+}
+
+// Attractors as a list of vectors (copied once into a Path).
+template <Space S, ValidityChecker C>
+PlannerResult guided_plan(const S& space, C& checker, ConfigView start, ConfigView goal,
+                          std::span<const VecX> attractors,
+                          const GuidedPlanningSettings& settings) {
+  Path list(space.nq());
+  for (const VecX& a : attractors) {
+    if (static_cast<int>(a.size()) != space.nq()) {
+      PlannerResult r;
+      r.status = PlanStatus::kInvalidInput;
+      r.seed = settings.planner.seed;
+      std::ostringstream os;
+      os << "an attractor has " << a.size() << " values, the space " << space.nq();
+      r.message = os.str();
+      return r;
+    }
+    list.push_back(ConfigView(a.data(), static_cast<std::size_t>(a.size())));
+  }
+  return guided_plan(space, checker, start, goal, list, settings);
+}
+
+}  // namespace agp

@@ -1,0 +1,191 @@
+#pragma once
+// The task database of the Attractor Guided Planner (Jiang 2007, thesis 2.3.1; Algorithm 1
+// lines 1 and 4): solved tasks T = (c_init, c_goal, A, O) kept on disk in SQLite and answered
+// from memory.
+//
+// TaskIndex: the in-memory retrieval structure (DBPICKTASK). Exact branch and bound over a
+//   kd-tree. Every configuration is embedded in R^m so that Euclidean distances there never
+//   exceed the space metric: a revolute or prismatic joint j maps to sqrt(w_j) * q_j (exact), a
+//   continuous joint to sqrt(w_j) * (cos q_j, sin q_j) (chord 2 sin(d/2) <= d, d the wrapped
+//   difference), a ball joint to sqrt(w_j / 2) * R(q) (its rotation matrix, 9 numbers,
+//   sign-free), since |R(a) - R(b)|_F / sqrt(2) = 2 sin(theta / 2) <= theta, the geodesic angle.
+//   A task is the point (e(c_init), e(c_goal)); a kd-tree node's box gives the lower bound
+//   h1 * (|box gap of the init part| + |box gap of the goal part|) of the h1 terms of every task
+//   under it, and the obstacle term is >= 0, so a node is skipped when that bound exceeds the
+//   best total found so far (initially the similarity threshold). The answer is exactly the one
+//   of pick_example_linear (task_comparison.hpp), which the tests check.
+//
+// TaskDatabase: SQLite persistence (one row per task), schema versioned with application_id
+//   (kApplicationId, "AGP1") and user_version (kSchemaVersion), WAL journal, one transaction
+//   per insert, refusing files that are not agp task databases, of another schema version, or
+//   made for another model, group or obstacle-frame setting. All rows are loaded into a
+//   TaskIndex at open; queries never touch the file. Schema: docs/agp.md.
+
+#include <cstddef>
+#include <cstdint>
+#include <limits>
+#include <memory>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "agp/core/types.hpp"
+#include "agp/experience/task.hpp"
+#include "agp/experience/task_comparison.hpp"
+#include "agp/model/config_space.hpp"
+
+namespace agp {
+
+// What DBPICKTASK found.
+struct ExampleMatch {
+  std::ptrdiff_t index = -1;  // into TaskIndex::records(), -1: no example within max_distance
+  std::int64_t id = 0;        // the example's row id
+  TaskDistance distance;      // its distance to the query (total = +inf when none)
+  std::size_t scanned = 0;    // tasks whose lower bound was computed
+  std::size_t evaluated = 0;  // tasks whose exact configuration distance was computed
+  std::size_t visited_nodes = 0;  // kd-tree nodes visited
+  bool found() const { return index >= 0; }
+};
+
+class TaskIndex {
+ public:
+  // Tasks added since the last kd-tree build are scanned linearly; past this many the tree is
+  // rebuilt (O(n log n)), so a query never scans more than this many unindexed tasks.
+  static constexpr std::size_t kMaxUnindexed = 128;
+  static constexpr std::size_t kLeafSize = 16;
+
+  explicit TaskIndex(const ConfigSpace& space);
+
+  // Adds a task (validated against the space's nq). The tree is rebuilt when kMaxUnindexed
+  // tasks are waiting, or at the next rebuild() call.
+  void add(TaskRecord record);
+  // Adds without ever rebuilding (bulk loading): call rebuild() after the last one.
+  void add_unindexed(TaskRecord record);
+  void reserve(std::size_t n);
+  void rebuild();  // indexes every task now
+  void clear();
+
+  std::size_t size() const { return records_.size(); }
+  bool empty() const { return records_.empty(); }
+  const std::vector<TaskRecord>& records() const { return records_; }
+  const TaskRecord& record(std::size_t i) const { return records_.at(i); }
+  const ConfigSpace& space() const { return space_; }
+  int embedding_dimension() const { return m_; }  // m, per configuration
+
+  // DBPICKTASK: the example with the smallest dist(T, T') <= settings.max_distance (ties: the
+  // smaller id). Thread-safe against other const calls.
+  ExampleMatch pick(ConfigView c_init, ConfigView c_goal, const LocalObstacles& obstacles,
+                    const TaskComparisonSettings& settings) const;
+
+ private:
+  // The obstacle centres of the tasks under a node in one local frame, covered by up to
+  // kBoxesPerFrame boxes: one per obstacle name (obstacles keep their names from task to task
+  // in a scenario, so each box stays tight), names beyond that share the last box.
+  static constexpr int kBoxesPerFrame = 4;
+  struct ObstacleBoxes {
+    double lo[kBoxesPerFrame][3];
+    double hi[kBoxesPerFrame][3];
+    std::uint64_t name[kBoxesPerFrame];
+    int count = 0;
+    bool any_empty = false;     // some task has no obstacle in this frame
+    bool any_nonempty = false;  // some task has at least one
+  };
+  struct Node {
+    std::uint32_t begin = 0, end = 0;    // range of slots in tree_
+    std::int32_t left = -1, right = -1;  // children (inner nodes); -1 for a leaf
+    ObstacleBoxes obstacles[2];          // init frame, goal frame
+  };
+  // Flat copies of tasks in the order they are scanned (leaf order for the tree), so that a
+  // leaf is one contiguous run of memory.
+  struct Slots {
+    std::vector<std::uint32_t> task;            // record index of each slot
+    std::vector<double> point;                  // 2m per slot: (e(c_init), e(c_goal))
+    std::vector<double> config;                 // 2nq per slot: c_init then c_goal
+    std::vector<std::uint32_t> obstacle_begin;  // 2 per slot, plus one: init, goal, next
+    std::vector<double> obstacle_xyz;           // 3 per obstacle
+    std::size_t size() const { return task.size(); }
+    void clear();
+  };
+  struct Query;
+  void embed(ConfigView q, double* out) const;
+  void append_slot(Slots& slots, std::uint32_t task, const double* point) const;
+  int build_node(std::vector<std::uint32_t>& order, const std::vector<double>& points,
+                 const std::vector<double>& features, std::uint32_t begin, std::uint32_t end,
+                 int depth);
+  double node_bound(int node, const Query& q) const;
+  void scan(const Slots& slots, std::size_t slot, const Query& q, ExampleMatch& best) const;
+
+  ConfigSpace space_;
+  int nq_ = 0;
+  int m_ = 0;  // embedding dimension of one configuration
+  std::vector<TaskRecord> records_;
+  Slots tree_;  // tasks [0, indexed_) in kd-tree leaf order
+  Slots tail_;  // tasks [indexed_, size()) in insertion order
+  std::vector<Node> nodes_;
+  std::vector<double> box_lo_, box_hi_;  // nodes_.size() * 2m
+  std::size_t indexed_ = 0;
+};
+
+struct TaskDatabaseOptions {
+  // The local frames of the stored obstacles. Recorded at creation; opening a database with
+  // other frame settings is refused (its stored obstacles were selected and expressed with
+  // those settings and would not compare with new ones).
+  ObstacleFrameSettings frames;
+  bool read_only = false;
+  bool create_if_missing = true;
+  // synchronous=FULL (a committed insert survives power loss) rather than NORMAL (WAL stays
+  // consistent, the last commits may be lost on power loss, inserts cost no fsync).
+  bool durable = true;
+  // How long to wait for another process's write lock before failing an insert or open.
+  int busy_timeout_ms = 2000;
+  void validate() const;
+};
+
+// Default database file, in the working folder (`agp --db PATH` overrides it).
+inline constexpr const char* kDefaultTaskDatabasePath = "agp_tasks.db";
+
+class TaskDatabase {
+ public:
+  static constexpr std::int32_t kApplicationId = 0x41475031;  // "AGP1"
+  static constexpr int kSchemaVersion = 1;
+
+  // Opens the database at `path` ("" or ":memory:" for a transient in-memory one), creating it
+  // when missing (unless options say otherwise), for the model and group of `signature`, whose
+  // configuration space is `space`. Throws agp::Error naming the file when it cannot be opened,
+  // is not an agp task database, has another schema version, or was made for another model,
+  // group or frame setting; a corrupt row names its id.
+  TaskDatabase(const std::string& path, const ConfigSpace& space, const ModelSignature& signature,
+               const TaskDatabaseOptions& options = {});
+  ~TaskDatabase();
+  TaskDatabase(TaskDatabase&&) noexcept;
+  TaskDatabase& operator=(TaskDatabase&&) noexcept;
+  TaskDatabase(const TaskDatabase&) = delete;
+  TaskDatabase& operator=(const TaskDatabase&) = delete;
+
+  // DBINSERTTASK: writes the task in its own transaction, then adds it to the index. Returns
+  // its id (also set, with created_at, in the indexed copy). On failure nothing is written,
+  // the index is unchanged and agp::Error names the file and the reason.
+  std::int64_t insert(TaskRecord record);
+
+  ExampleMatch pick(ConfigView c_init, ConfigView c_goal, const LocalObstacles& obstacles,
+                    const TaskComparisonSettings& settings) const {
+    return index_.pick(c_init, c_goal, obstacles, settings);
+  }
+
+  const TaskIndex& index() const { return index_; }
+  std::size_t size() const { return index_.size(); }
+  const std::string& path() const { return path_; }
+  const ModelSignature& signature() const { return signature_; }
+  const ObstacleFrameSettings& frames() const { return options_.frames; }
+  bool writable() const { return !options_.read_only; }
+
+ private:
+  struct Sqlite;
+  std::unique_ptr<Sqlite> db_;
+  std::string path_;
+  ModelSignature signature_;
+  TaskDatabaseOptions options_;
+  TaskIndex index_;
+};
+
+}  // namespace agp

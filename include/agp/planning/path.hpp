@@ -1,0 +1,179 @@
+#pragma once
+// A path: a sequence of configurations joined by straight edges (geodesics of the space),
+// stored flat (waypoint i is the nq doubles at data()[i*nq]). Its length is measured in the
+// space metric; end-effector length is the caller's business (forward kinematics, see
+// agp/model/kinematics.hpp), through path_length_with().
+//
+// Fine re-validation (issue 3, item 2): before a planner returns a path it checks every
+// waypoint with is_valid() and every edge state by state with the space's own interpolation at
+// a resolution finer than the checker's (edge_resolution(checker) / divisor). This is a second,
+// independent computation of edge validity (it does not call the checker's edge routine), so a
+// thin obstacle between two of the checker's samples, or a bug in the batched edge code,
+// cannot reach a caller.
+
+#include <algorithm>
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "agp/core/error.hpp"
+#include "agp/core/types.hpp"
+#include "agp/planning/concepts.hpp"
+
+namespace agp {
+
+class Path {
+ public:
+  Path() = default;
+  explicit Path(int nq) : nq_(static_cast<std::size_t>(nq)) {}
+
+  std::size_t nq() const { return nq_; }
+  std::size_t size() const { return nq_ == 0 ? 0 : data_.size() / nq_; }
+  bool empty() const { return data_.empty(); }
+
+  ConfigView operator[](std::size_t i) const { return ConfigView(data_.data() + i * nq_, nq_); }
+  ConfigSpan operator[](std::size_t i) { return ConfigSpan(data_.data() + i * nq_, nq_); }
+  ConfigView front() const { return (*this)[0]; }
+  ConfigView back() const { return (*this)[size() - 1]; }
+
+  // Sets the configuration size and empties the path (keeps capacity).
+  void reset(std::size_t nq) {
+    nq_ = nq;
+    data_.clear();
+  }
+  void clear() { data_.clear(); }
+  void reserve(std::size_t waypoints) { data_.reserve(waypoints * nq_); }
+  void push_back(ConfigView q) {
+    AGP_DEBUG_ASSERT(q.size() == nq_, "waypoint of " << q.size() << " values, path has " << nq_);
+    data_.insert(data_.end(), q.begin(), q.end());
+  }
+  // Reverses the order of waypoints [first, size()).
+  void reverse_from(std::size_t first) {
+    std::size_t i = first, j = size();
+    while (j > i + 1) {
+      --j;
+      std::swap_ranges(data_.begin() + static_cast<std::ptrdiff_t>(i * nq_),
+                       data_.begin() + static_cast<std::ptrdiff_t>((i + 1) * nq_),
+                       data_.begin() + static_cast<std::ptrdiff_t>(j * nq_));
+      ++i;
+    }
+  }
+
+  const std::vector<double>& data() const { return data_; }
+  std::vector<double>& data() { return data_; }
+
+  friend bool operator==(const Path& a, const Path& b) {
+    return a.nq_ == b.nq_ && a.data_ == b.data_;  // bit-for-bit comparison of waypoints
+  }
+
+ private:
+  std::size_t nq_ = 0;
+  std::vector<double> data_;
+};
+
+// Length in the space metric: the sum of distance(p[i], p[i+1]).
+template <Space S>
+double path_length(const S& space, const Path& path) {
+  double length = 0.0;
+  for (std::size_t i = 1; i < path.size(); ++i) length += space.distance(path[i - 1], path[i]);
+  return length;
+}
+
+// Length under any edge measure `edge(a, b)`, e.g. end-effector travel computed with FK.
+template <class EdgeLength>
+double path_length_with(const Path& path, EdgeLength&& edge) {
+  double length = 0.0;
+  for (std::size_t i = 1; i < path.size(); ++i) length += edge(path[i - 1], path[i]);
+  return length;
+}
+
+struct PathValidationSettings {
+  // Paths are re-validated at edge_resolution(checker) / resolution_divisor.
+  double resolution_divisor = 4.0;
+  // Used when the checker does not expose its resolution (space-metric units).
+  double fallback_resolution = 0.0125;
+  void validate() const {
+    AGP_DEMAND(
+        std::isfinite(resolution_divisor) && resolution_divisor >= 1.0,
+        "path validation: resolution_divisor must be finite and >= 1, got " << resolution_divisor);
+    AGP_DEMAND(
+        std::isfinite(fallback_resolution) && fallback_resolution > 0.0,
+        "path validation: fallback_resolution must be finite and > 0, got " << fallback_resolution);
+  }
+  // The resolution used for `checker`.
+  template <class C>
+  double fine_resolution(const C& checker) const {
+    const double r = edge_resolution(checker);
+    return r > 0.0 ? r / resolution_divisor : fallback_resolution;
+  }
+};
+
+// Checkers that can check many configurations in one call (agp::CollisionChecker::check_many,
+// eight per SIMD kernel run) get the states of an edge in batches; others one by one.
+template <class C>
+concept BatchValidityChecker = ValidityChecker<C> &&
+    requires(C& c, std::span<const double> qs, std::span<std::uint8_t> ok) {
+  c.check_many(qs, ok);
+};
+
+// First edge (index i: the edge p[i] - p[i+1]) that is not valid when checked state by state at
+// spacing <= `resolution` in the space metric: the states t = k/n, k = 1..n, n = ceil(length /
+// resolution), the last one being p[i+1] itself; p[0] is checked first and an invalid p[0]
+// reports edge 0. Returns path.size() when the path is valid (a single valid waypoint is a
+// valid path). `scratch` holds at least nq doubles.
+template <Space S, ValidityChecker C>
+std::size_t first_invalid_edge(const S& space, C& checker, const Path& path, double resolution,
+                               ConfigSpan scratch) {
+  AGP_ASSERT(resolution > 0.0, "resolution must be positive, got " << resolution);
+  if (path.empty()) return 0;
+  if (!checker.is_valid(path[0])) return 0;
+  const std::size_t nq = path.nq();
+  constexpr std::size_t kBatch = 32;
+  std::vector<double> batch;
+  std::vector<std::uint8_t> ok;
+  if constexpr (BatchValidityChecker<C>) {
+    batch.resize(kBatch * nq);
+    ok.resize(kBatch);
+  }
+  for (std::size_t i = 0; i + 1 < path.size(); ++i) {
+    const ConfigView a = path[i], b = path[i + 1];
+    const double steps = std::ceil(space.distance(a, b) / resolution);
+    if (!(steps < 1e9)) return i;  // non-finite or absurd edge: refuse rather than hang
+    const std::size_t n = steps < 1.0 ? 1 : static_cast<std::size_t>(steps);
+    if constexpr (BatchValidityChecker<C>) {
+      for (std::size_t k0 = 1; k0 <= n; k0 += kBatch) {
+        const std::size_t m = std::min(kBatch, n + 1 - k0);
+        for (std::size_t j = 0; j < m; ++j) {
+          const std::size_t k = k0 + j;
+          const ConfigSpan q(batch.data() + j * nq, nq);
+          if (k == n) {
+            std::copy(b.begin(), b.end(), q.begin());
+          } else {
+            space.interpolate(a, b, static_cast<double>(k) / static_cast<double>(n), q);
+          }
+        }
+        checker.check_many(std::span<const double>(batch.data(), m * nq),
+                           std::span<std::uint8_t>(ok.data(), m));
+        for (std::size_t j = 0; j < m; ++j)
+          if (ok[j] == 0) return i;
+      }
+    } else {
+      for (std::size_t k = 1; k < n; ++k) {
+        space.interpolate(a, b, static_cast<double>(k) / static_cast<double>(n), scratch);
+        if (!checker.is_valid(ConfigView(scratch))) return i;
+      }
+      if (!checker.is_valid(b)) return i;
+    }
+  }
+  return path.size();
+}
+
+template <Space S, ValidityChecker C>
+bool is_path_valid(const S& space, C& checker, const Path& path, double resolution) {
+  std::vector<double> scratch(path.nq());
+  return first_invalid_edge(space, checker, path, resolution, ConfigSpan(scratch)) == path.size();
+}
+
+}  // namespace agp

@@ -1,0 +1,101 @@
+#include "agp/experience/agp_planner.hpp"
+
+#include <cmath>
+
+namespace agp {
+
+void ConcisenessSettings::validate() const {
+  AGP_DEMAND(!std::isnan(guided_insert_fraction) && guided_insert_fraction >= 0.0,
+             "conciseness: guided_insert_fraction must be >= 0 (may be infinite), got "
+                 << guided_insert_fraction);
+}
+
+void AgpSettings::validate() const {
+  comparison.validate();
+  extraction.validate();
+  planning.validate();
+  conciseness.validate();
+}
+
+std::string_view to_string(InsertDecision d) {
+  switch (d) {
+    case InsertDecision::kInsertedScratch: return "inserted_scratch";
+    case InsertDecision::kInsertedNovel: return "inserted_novel";
+    case InsertDecision::kSkippedUnsolved: return "skipped_unsolved";
+    case InsertDecision::kSkippedSimilar: return "skipped_similar";
+    case InsertDecision::kSkippedFull: return "skipped_full";
+    case InsertDecision::kSkippedReadOnly: return "skipped_read_only";
+    case InsertDecision::kFailed: return "failed";
+  }
+  return "unknown";
+}
+
+InsertDecision insertion_decision(bool solved, const ExampleMatch& example, std::size_t db_size,
+                                  bool db_writable, const TaskComparisonSettings& comparison,
+                                  const ConcisenessSettings& conciseness) {
+  if (!solved) return InsertDecision::kSkippedUnsolved;
+  if (example.found()) {
+    // Guided: stored only when the example was far (an infinite threshold makes every guided
+    // task "close": the rule then stores scratch tasks only, i.e. the first one).
+    const double limit = conciseness.guided_insert_fraction * comparison.max_distance;
+    if (!(example.distance.total > limit)) return InsertDecision::kSkippedSimilar;
+  }
+  if (conciseness.max_entries > 0 && db_size >= conciseness.max_entries)
+    return InsertDecision::kSkippedFull;
+  if (!db_writable) return InsertDecision::kSkippedReadOnly;
+  return example.found() ? InsertDecision::kInsertedNovel : InsertDecision::kInsertedScratch;
+}
+
+AgpPlanner::AgpPlanner(const Model& model, const Group& group, TaskDatabase& database,
+                       AgpSettings settings)
+    : model_(model),
+      group_(group),
+      database_(database),
+      settings_(std::move(settings)),
+      data_(model) {
+  settings_.validate();
+  const ModelSignature s = model_signature(model, group);
+  AGP_DEMAND(s == database.signature(),
+             "AGP planner: task database '" << database.path() << "' is for model '"
+                                            << database.signature().model_name << "', group '"
+                                            << database.signature().group_name << "' (signature "
+                                            << database.signature().hash_hex()
+                                            << "), the planner for model '" << s.model_name
+                                            << "', group '" << s.group_name << "' (signature "
+                                            << s.hash_hex() << ")");
+}
+
+bool AgpPlanner::query_usable(ConfigView start, ConfigView goal) const {
+  const ConfigSpace& cs = space();
+  const auto nq = static_cast<std::size_t>(cs.nq());
+  return start.size() == nq && goal.size() == nq && cs.is_finite(start) && cs.is_finite(goal);
+}
+
+TaskRecord AgpPlanner::make_record(ConfigView start, ConfigView goal, LocalObstacles obstacles,
+                                   const Path& raw_path, const AttractorExtraction& extraction,
+                                   const ExampleMatch& example) {
+  TaskRecord r;
+  r.c_init = Eigen::Map<const VecX>(start.data(), static_cast<Eigen::Index>(start.size()));
+  r.c_goal = Eigen::Map<const VecX>(goal.data(), static_cast<Eigen::Index>(goal.size()));
+  r.attractors = extraction.configurations(raw_path);
+  r.obstacles = std::move(obstacles);
+  r.scenario = settings_.scenario;
+  r.source = example.found() ? TaskSource::kGuided : TaskSource::kScratch;
+  r.example_id = example.found() ? example.id : 0;
+  r.validation_insertions = extraction.validation_insertions;
+  return r;
+}
+
+void AgpPlanner::insert(AgpResult& result, TaskRecord record) {
+  const auto t0 = Clock::now();
+  try {
+    result.inserted_id = database_.insert(std::move(record));
+  } catch (const Error& e) {
+    // The query itself succeeded; the database stays as it was (one transaction per insert).
+    result.decision = InsertDecision::kFailed;
+    result.db_error = e.what();
+  }
+  result.insert_time_s = seconds_since(t0);
+}
+
+}  // namespace agp

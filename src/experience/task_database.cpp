@@ -1,0 +1,852 @@
+#include "agp/experience/task_database.hpp"
+
+#include <sqlite3.h>
+
+#include <algorithm>
+#include <bit>
+#include <chrono>
+#include <cmath>
+#include <cstring>
+#include <ctime>
+#include <limits>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <utility>
+
+#include "agp/core/error.hpp"
+#include "agp/core/version.hpp"
+
+namespace agp {
+
+// ============================================================================ TaskIndex
+
+namespace {
+
+// Relative and absolute slack on the lower bounds so that rounding (the embedding is computed
+// differently from the exact metric, and acos near 1 loses about 1e-8 rad) can never prune a
+// task the linear scan would pick.
+constexpr double kBoundRelativeSlack = 1e-9;
+constexpr double kBoundAbsoluteSlack = 1e-6;
+
+// Squared distance of z to the box [lo, hi] and to the point p over n coordinates. Separate
+// accumulators per half keep the loops free of store-to-load chains.
+inline double box_gap2(const double* lo, const double* hi, const double* z, std::size_t n) {
+  double sum = 0.0;
+  for (std::size_t k = 0; k < n; ++k) {
+    const double below = lo[k] - z[k], above = z[k] - hi[k];
+    const double d = below > 0.0 ? below : (above > 0.0 ? above : 0.0);
+    sum += d * d;
+  }
+  return sum;
+}
+
+inline double point_gap2(const double* p, const double* z, std::size_t n) {
+  double sum = 0.0;
+  for (std::size_t k = 0; k < n; ++k) {
+    const double d = z[k] - p[k];
+    sum += d * d;
+  }
+  return sum;
+}
+
+std::uint64_t name_key(const std::string& name) {
+  std::uint64_t h = 0xcbf29ce484222325ull;  // FNV-1a: stable, no per-process seed
+  for (const char c : name) {
+    h ^= static_cast<unsigned char>(c);
+    h *= 0x100000001b3ull;
+  }
+  return h;
+}
+
+template <class Boxes>
+void extend_boxes(const std::vector<LocalObstacle>& list, Boxes& b, int max_boxes) {
+  if (list.empty()) {
+    b.any_empty = true;
+    return;
+  }
+  b.any_nonempty = true;
+  for (const LocalObstacle& o : list) {
+    const std::uint64_t key = name_key(o.name);
+    int i = 0;
+    while (i < b.count && b.name[i] != key) ++i;
+    if (i == b.count) {
+      if (b.count < max_boxes) {
+        ++b.count;
+        b.name[i] = key;
+        for (int k = 0; k < 3; ++k) b.lo[i][k] = b.hi[i][k] = o.p_FO[k];
+        continue;
+      }
+      i = max_boxes - 1;  // shared box of the extra names
+    }
+    for (int k = 0; k < 3; ++k) {
+      b.lo[i][k] = std::min(b.lo[i][k], o.p_FO[k]);
+      b.hi[i][k] = std::max(b.hi[i][k], o.p_FO[k]);
+    }
+  }
+}
+
+// Lower bound of obstacle_term(query, E, missing) over every example obstacle set E summarised
+// by `b`: a query obstacle is at least as far from the closest member of E as from the closest
+// box covering E; a task with an empty frame costs exactly `missing` per query obstacle.
+template <class Boxes>
+double obstacle_bound(const Boxes& b, const double* query_xyz, std::size_t count, double missing) {
+  if (count == 0) return 0.0;
+  double bound = std::numeric_limits<double>::infinity();
+  if (b.any_empty) bound = missing * static_cast<double>(count);
+  if (b.any_nonempty) {
+    double sum = 0.0;
+    for (std::size_t i = 0; i < count; ++i) {
+      const double* v = query_xyz + 3 * i;
+      double best = std::numeric_limits<double>::infinity();
+      for (int j = 0; j < b.count; ++j) {
+        double g2 = 0.0;
+        for (int k = 0; k < 3; ++k) {
+          const double below = b.lo[j][k] - v[k], above = v[k] - b.hi[j][k];
+          const double g = below > 0.0 ? below : (above > 0.0 ? above : 0.0);
+          g2 += g * g;
+        }
+        best = std::min(best, g2);
+      }
+      sum += std::sqrt(best);
+    }
+    bound = std::min(bound, sum);
+  }
+  return bound;
+}
+
+// Features the tree may also split on (never used in a bound): the centroid of the obstacles
+// in each frame (the frame origin when there are none), so that tasks whose obstacles sit in
+// similar places share subtrees and the per-node obstacle boxes stay tight.
+constexpr std::size_t kFeatureDims = 6;
+void obstacle_features(const LocalObstacles& o, double* f) {
+  for (int frame = 0; frame < 2; ++frame) {
+    const std::vector<LocalObstacle>& list = frame == 0 ? o.init : o.goal;
+    Vec3 c = Vec3::Zero();
+    for (const LocalObstacle& x : list) c += x.p_FO;
+    if (!list.empty()) c /= static_cast<double>(list.size());
+    for (int k = 0; k < 3; ++k) f[3 * frame + k] = c[k];
+  }
+}
+
+
+}  // namespace
+
+TaskIndex::TaskIndex(const ConfigSpace& space) : space_(space), nq_(space.nq()) {
+  for (const ConfigSpace::Coordinate& c : space_.coordinates()) {
+    switch (c.type) {
+      case JointType::kBall: m_ += 9; break;
+      case JointType::kContinuous: m_ += 2; break;
+      case JointType::kFixed: break;
+      default: m_ += 1; break;
+    }
+  }
+}
+
+void TaskIndex::embed(ConfigView q, double* out) const {
+  int k = 0;
+  for (const ConfigSpace::Coordinate& c : space_.coordinates()) {
+    const auto o = static_cast<std::size_t>(c.offset);
+    if (c.type == JointType::kBall) {
+      Quat r(q[o], q[o + 1], q[o + 2], q[o + 3]);
+      const double n = r.norm();
+      if (n > 0.0) r.coeffs() /= n;
+      const Mat3 R = r.toRotationMatrix();
+      const double s = std::sqrt(0.5 * c.weight);
+      for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j) out[k++] = s * R(i, j);
+    } else if (c.type == JointType::kContinuous) {
+      // On the circle: the chord 2 sin(d / 2) never exceeds the wrapped difference d.
+      const double s = std::sqrt(c.weight);
+      out[k++] = s * std::cos(q[o]);
+      out[k++] = s * std::sin(q[o]);
+    } else if (c.type != JointType::kFixed) {
+      out[k++] = std::sqrt(c.weight) * q[o];
+    }
+  }
+  AGP_DEBUG_ASSERT(k == m_, "embedding wrote " << k << " values, expected " << m_);
+}
+
+void TaskIndex::Slots::clear() {
+  task.clear();
+  point.clear();
+  config.clear();
+  obstacle_begin.clear();
+  obstacle_xyz.clear();
+}
+
+void TaskIndex::append_slot(Slots& slots, std::uint32_t task, const double* point) const {
+  const TaskRecord& r = records_[task];
+  slots.task.push_back(task);
+  slots.point.insert(slots.point.end(), point, point + 2 * m_);
+  slots.config.insert(slots.config.end(), r.c_init.data(), r.c_init.data() + nq_);
+  slots.config.insert(slots.config.end(), r.c_goal.data(), r.c_goal.data() + nq_);
+  if (slots.obstacle_begin.empty()) slots.obstacle_begin.push_back(0);
+  for (const auto* list : {&r.obstacles.init, &r.obstacles.goal}) {
+    for (const LocalObstacle& o : *list)
+      slots.obstacle_xyz.insert(slots.obstacle_xyz.end(), {o.p_FO.x(), o.p_FO.y(), o.p_FO.z()});
+    slots.obstacle_begin.push_back(static_cast<std::uint32_t>(slots.obstacle_xyz.size() / 3));
+  }
+}
+
+void TaskIndex::reserve(std::size_t n) { records_.reserve(n); }
+
+void TaskIndex::add(TaskRecord record) {
+  add_unindexed(std::move(record));
+  if (records_.size() - indexed_ >= kMaxUnindexed) rebuild();
+}
+
+void TaskIndex::add_unindexed(TaskRecord record) {
+  record.validate(nq_, "task " + std::to_string(record.id));
+  AGP_DEMAND(records_.size() < std::numeric_limits<std::uint32_t>::max(),
+             "task index is full (" << records_.size() << " tasks)");
+  records_.push_back(std::move(record));
+  std::vector<double> point(2 * static_cast<std::size_t>(m_));
+  embed(records_.back().init(), point.data());
+  embed(records_.back().goal(), point.data() + m_);
+  append_slot(tail_, static_cast<std::uint32_t>(records_.size() - 1), point.data());
+}
+
+void TaskIndex::clear() {
+  records_.clear();
+  tree_.clear();
+  tail_.clear();
+  nodes_.clear();
+  box_lo_.clear();
+  box_hi_.clear();
+  indexed_ = 0;
+}
+
+void TaskIndex::rebuild() {
+  const auto n = static_cast<std::uint32_t>(records_.size());
+  const std::size_t dim = 2 * static_cast<std::size_t>(m_);
+  // Embeddings of every task, in insertion order: the tree's slots so far, then the tail's.
+  std::vector<double> points(static_cast<std::size_t>(n) * dim);
+  for (const Slots* slots : {&tree_, &tail_})
+    for (std::size_t i = 0; i < slots->size(); ++i)
+      std::copy_n(slots->point.begin() + static_cast<std::ptrdiff_t>(i * dim), dim,
+                  points.begin() + static_cast<std::ptrdiff_t>(slots->task[i] * dim));
+  std::vector<double> features(static_cast<std::size_t>(n) * kFeatureDims);
+  for (std::uint32_t i = 0; i < n; ++i)
+    obstacle_features(records_[i].obstacles, features.data() + i * kFeatureDims);
+  std::vector<std::uint32_t> order(n);
+  for (std::uint32_t i = 0; i < n; ++i) order[i] = i;
+  nodes_.clear();
+  box_lo_.clear();
+  box_hi_.clear();
+  tree_.clear();
+  tail_.clear();
+  indexed_ = 0;
+  if (n == 0) return;
+  const std::size_t nodes_max = 2 * (n / kLeafSize + 1);
+  nodes_.reserve(nodes_max);
+  box_lo_.reserve(nodes_max * dim);
+  box_hi_.reserve(nodes_max * dim);
+  build_node(order, points, features, 0, n, 0);
+  // Slots in leaf order: a node covers slots [begin, end).
+  tree_.task.reserve(n);
+  tree_.point.reserve(points.size());
+  tree_.config.reserve(static_cast<std::size_t>(n) * 2 * static_cast<std::size_t>(nq_));
+  for (const std::uint32_t t : order) append_slot(tree_, t, points.data() + t * dim);
+  indexed_ = n;
+}
+
+// The query as the search sees it: its embedding z (2m), configurations and obstacles (flat).
+struct TaskIndex::Query {
+  const double* z;
+  ConfigView c_init, c_goal;
+  const double* obstacles_xyz;       // init-frame obstacles, then goal-frame ones
+  std::size_t num_init, num_goal;
+  const TaskComparisonSettings* settings;
+};
+
+int TaskIndex::build_node(std::vector<std::uint32_t>& order, const std::vector<double>& points,
+                          const std::vector<double>& features, std::uint32_t begin,
+                          std::uint32_t end, int depth) {
+  const std::size_t dim = 2 * static_cast<std::size_t>(m_);
+  const int id = static_cast<int>(nodes_.size());
+  nodes_.push_back(Node{});
+  Node node;
+  node.begin = begin;
+  node.end = end;
+  const std::size_t box = box_lo_.size();
+  box_lo_.resize(box + dim, std::numeric_limits<double>::infinity());
+  box_hi_.resize(box + dim, -std::numeric_limits<double>::infinity());
+  double f_lo[kFeatureDims], f_hi[kFeatureDims];
+  std::fill_n(f_lo, kFeatureDims, std::numeric_limits<double>::infinity());
+  std::fill_n(f_hi, kFeatureDims, -std::numeric_limits<double>::infinity());
+  for (std::uint32_t i = begin; i < end; ++i) {
+    const double* p = points.data() + order[i] * dim;
+    for (std::size_t k = 0; k < dim; ++k) {
+      box_lo_[box + k] = std::min(box_lo_[box + k], p[k]);
+      box_hi_[box + k] = std::max(box_hi_[box + k], p[k]);
+    }
+    const double* f = features.data() + order[i] * kFeatureDims;
+    for (std::size_t k = 0; k < kFeatureDims; ++k) {
+      f_lo[k] = std::min(f_lo[k], f[k]);
+      f_hi[k] = std::max(f_hi[k], f[k]);
+    }
+    const LocalObstacles& o = records_[order[i]].obstacles;
+    extend_boxes(o.init, node.obstacles[0], kBoxesPerFrame);
+    extend_boxes(o.goal, node.obstacles[1], kBoxesPerFrame);
+  }
+  nodes_[static_cast<std::size_t>(id)] = node;
+  if (end - begin <= kLeafSize || depth > 60) return id;
+  // Split at the median of the widest coordinate, configuration or obstacle feature, weighted
+  // as the default metric weighs them (h1 per unit of embedding, h2 per metre).
+  const TaskComparisonSettings defaults;
+  std::size_t axis = 0;
+  bool on_feature = false;
+  double widest = -1.0;
+  for (std::size_t k = 0; k < dim; ++k) {
+    const double w = defaults.h1 * (box_hi_[box + k] - box_lo_[box + k]);
+    if (w > widest) {
+      widest = w;
+      axis = k;
+    }
+  }
+  for (std::size_t k = 0; k < kFeatureDims; ++k) {
+    const double w = defaults.h2 * (f_hi[k] - f_lo[k]);
+    if (w > widest) {
+      widest = w;
+      axis = k;
+      on_feature = true;
+    }
+  }
+  if (!(widest > 0.0)) return id;  // all points equal: one leaf
+  const std::uint32_t mid = begin + (end - begin) / 2;
+  const std::vector<double>& values = on_feature ? features : points;
+  const std::size_t stride = on_feature ? kFeatureDims : dim;
+  std::nth_element(order.begin() + begin, order.begin() + mid, order.begin() + end,
+                   [&](std::uint32_t a, std::uint32_t b) {
+                     return values[a * stride + axis] < values[b * stride + axis];
+                   });
+  const int left = build_node(order, points, features, begin, mid, depth + 1);
+  const int right = build_node(order, points, features, mid, end, depth + 1);
+  nodes_[static_cast<std::size_t>(id)].left = left;
+  nodes_[static_cast<std::size_t>(id)].right = right;
+  return id;
+}
+
+// Lower bound of dist(T, T') over the tasks T' under `node`, already slackened.
+double TaskIndex::node_bound(int node, const Query& q) const {
+  const std::size_t dim = 2 * static_cast<std::size_t>(m_);
+  const double* lo = box_lo_.data() + static_cast<std::size_t>(node) * dim;
+  const double* hi = box_hi_.data() + static_cast<std::size_t>(node) * dim;
+  const auto mm = static_cast<std::size_t>(m_);
+  const double g0 = box_gap2(lo, hi, q.z, mm);
+  const double g1 = box_gap2(lo + mm, hi + mm, q.z + mm, mm);
+  const TaskComparisonSettings& s = *q.settings;
+  const Node& n = nodes_[static_cast<std::size_t>(node)];
+  double obstacles = 0.0;
+  if (s.h2 > 0.0) {
+    obstacles = obstacle_bound(n.obstacles[0], q.obstacles_xyz, q.num_init,
+                               s.missing_obstacle_cost) +
+                obstacle_bound(n.obstacles[1], q.obstacles_xyz + 3 * q.num_init, q.num_goal,
+                               s.missing_obstacle_cost);
+  }
+  return (s.h1 * (std::sqrt(g0) + std::sqrt(g1) - 2.0 * kBoundAbsoluteSlack) + s.h2 * obstacles) *
+         (1.0 - kBoundRelativeSlack);
+}
+
+void TaskIndex::scan(const Slots& slots, std::size_t slot, const Query& q,
+                     ExampleMatch& best) const {
+  const std::size_t dim = 2 * static_cast<std::size_t>(m_);
+  const auto mm = static_cast<std::size_t>(m_);
+  const TaskComparisonSettings& s = *q.settings;
+  const double* p = slots.point.data() + slot * dim;
+  ++best.scanned;
+  const double config_bound = s.h1 * (std::sqrt(point_gap2(p, q.z, mm)) +
+                                      std::sqrt(point_gap2(p + mm, q.z + mm, mm)) -
+                                      2.0 * kBoundAbsoluteSlack);
+  if (config_bound * (1.0 - kBoundRelativeSlack) > best.distance.total) return;
+
+  // The obstacle term is exact and cheap (a few obstacles a frame): take it before the metric.
+  const std::uint32_t* ob = slots.obstacle_begin.data() + 2 * slot;
+  const double* xyz = slots.obstacle_xyz.data();
+  TaskDistance d;
+  d.obstacles =
+      s.h2 * (obstacle_term_flat(q.obstacles_xyz, q.num_init, xyz + 3 * ob[0], ob[1] - ob[0],
+                                 s.missing_obstacle_cost) +
+              obstacle_term_flat(q.obstacles_xyz + 3 * q.num_init, q.num_goal, xyz + 3 * ob[1],
+                                 ob[2] - ob[1], s.missing_obstacle_cost));
+  if ((config_bound + d.obstacles) * (1.0 - kBoundRelativeSlack) > best.distance.total) return;
+
+  const auto nq = static_cast<std::size_t>(nq_);
+  const double* c = slots.config.data() + slot * 2 * nq;
+  ++best.evaluated;
+  d.init = s.h1 * space_.distance(q.c_init, ConfigView(c, nq));
+  d.goal = s.h1 * space_.distance(q.c_goal, ConfigView(c + nq, nq));
+  d.total = d.init + d.goal + d.obstacles;  // the order of task_distance: same rounding
+  if (!(d.total <= best.distance.total)) return;
+  const std::uint32_t task = slots.task[slot];
+  const TaskRecord& r = records_[task];
+  if (best.index >= 0 && d.total == best.distance.total) {
+    // Ties: the smaller id, then the earlier entry (as pick_example_linear).
+    const TaskRecord& b = records_[static_cast<std::size_t>(best.index)];
+    if (r.id > b.id || (r.id == b.id && static_cast<std::ptrdiff_t>(task) > best.index)) return;
+  }
+  best.index = static_cast<std::ptrdiff_t>(task);
+  best.id = r.id;
+  best.distance = d;
+}
+
+ExampleMatch TaskIndex::pick(ConfigView c_init, ConfigView c_goal, const LocalObstacles& obstacles,
+                             const TaskComparisonSettings& settings) const {
+  settings.validate();
+  AGP_DEMAND(static_cast<int>(c_init.size()) == nq_,
+             "task query: c_init has " << c_init.size() << " values, the space has nq = " << nq_);
+  AGP_DEMAND(static_cast<int>(c_goal.size()) == nq_,
+             "task query: c_goal has " << c_goal.size() << " values, the space has nq = " << nq_);
+  ExampleMatch best;
+  best.distance.total = settings.max_distance;
+  if (!records_.empty()) {
+    // Query workspace: embedding (2m), then the obstacles flat (3 per obstacle).
+    const std::size_t dim = 2 * static_cast<std::size_t>(m_);
+    const std::size_t num_obstacles = obstacles.init.size() + obstacles.goal.size();
+    std::vector<double> work(dim + 3 * num_obstacles);
+    embed(c_init, work.data());
+    embed(c_goal, work.data() + m_);
+    std::size_t k = dim;
+    for (const auto* list : {&obstacles.init, &obstacles.goal})
+      for (const LocalObstacle& o : *list)
+        for (int j = 0; j < 3; ++j) work[k++] = o.p_FO[j];
+    const Query q{work.data(),         c_init, c_goal, work.data() + dim, obstacles.init.size(),
+                  obstacles.goal.size(), &settings};
+
+    // Unindexed tasks first (the most recent ones), then best-first over the tree: the node of
+    // smallest bound is opened next, and the search ends when that bound exceeds the best total.
+    for (std::size_t i = 0; i < tail_.size(); ++i) scan(tail_, i, q, best);
+    if (!nodes_.empty()) {
+      struct Entry {
+        double bound;
+        int node;
+        bool operator<(const Entry& o) const { return bound > o.bound; }  // min-heap
+      };
+      std::vector<Entry> heap;
+      heap.reserve(256);
+      heap.push_back({node_bound(0, q), 0});
+      while (!heap.empty()) {
+        std::pop_heap(heap.begin(), heap.end());
+        const Entry e = heap.back();
+        heap.pop_back();
+        if (e.bound > best.distance.total) break;
+        ++best.visited_nodes;
+        const Node& node = nodes_[static_cast<std::size_t>(e.node)];
+        if (node.left < 0) {
+          for (std::uint32_t i = node.begin; i < node.end; ++i) scan(tree_, i, q, best);
+          continue;
+        }
+        for (const int child : {node.left, node.right}) {
+          const double b = node_bound(child, q);
+          if (b > best.distance.total) continue;
+          heap.push_back({b, child});
+          std::push_heap(heap.begin(), heap.end());
+        }
+      }
+    }
+  }
+  if (!best.found()) best.distance = TaskDistance{0, 0, 0, std::numeric_limits<double>::infinity()};
+  return best;
+}
+
+// ============================================================================ SQLite
+
+void TaskDatabaseOptions::validate() const {
+  frames.validate();
+  AGP_DEMAND(busy_timeout_ms >= 0 && busy_timeout_ms <= 600000,
+             "task database: busy_timeout_ms must be in [0, 600000], got " << busy_timeout_ms);
+}
+
+namespace {
+
+using json = nlohmann::json;
+
+// A prepared statement, finalized on scope exit.
+class Statement {
+ public:
+  Statement(sqlite3* db, const std::string& sql, const std::string& file) : db_(db) {
+    const int rc = sqlite3_prepare_v2(db, sql.c_str(), -1, &stmt_, nullptr);
+    if (rc != SQLITE_OK)
+      AGP_THROW("task database '" << file << "': " << sqlite3_errmsg(db) << " (in: " << sql
+                                  << ")");
+  }
+  ~Statement() { sqlite3_finalize(stmt_); }
+  Statement(const Statement&) = delete;
+  Statement& operator=(const Statement&) = delete;
+  sqlite3_stmt* get() const { return stmt_; }
+  // Steps once; true on a row, false when done; throws on an error.
+  bool step(const std::string& file) {
+    const int rc = sqlite3_step(stmt_);
+    if (rc == SQLITE_ROW) return true;
+    if (rc == SQLITE_DONE) return false;
+    AGP_THROW("task database '" << file << "': " << sqlite3_errmsg(db_));
+  }
+
+ private:
+  sqlite3* db_;
+  sqlite3_stmt* stmt_ = nullptr;
+};
+
+void exec(sqlite3* db, const std::string& sql, const std::string& file) {
+  char* message = nullptr;
+  const int rc = sqlite3_exec(db, sql.c_str(), nullptr, nullptr, &message);
+  if (rc != SQLITE_OK) {
+    const std::string what = message != nullptr ? message : sqlite3_errstr(rc);
+    sqlite3_free(message);
+    AGP_THROW("task database '" << file << "': " << what);
+  }
+}
+
+// Doubles as IEEE-754 binary64, little endian, whatever the host.
+std::string encode_doubles(const double* v, std::size_t n) {
+  std::string out(n * 8, '\0');
+  for (std::size_t i = 0; i < n; ++i) {
+    std::uint64_t bits = std::bit_cast<std::uint64_t>(v[i]);
+    for (int b = 0; b < 8; ++b) out[i * 8 + static_cast<std::size_t>(b)] =
+        static_cast<char>((bits >> (8 * b)) & 0xffu);
+  }
+  return out;
+}
+
+std::vector<double> decode_doubles(const void* blob, int bytes) {
+  const auto* p = static_cast<const unsigned char*>(blob);
+  const auto n = static_cast<std::size_t>(bytes) / 8;
+  std::vector<double> out(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    std::uint64_t bits = 0;
+    for (int b = 0; b < 8; ++b)
+      bits |= static_cast<std::uint64_t>(p[i * 8 + static_cast<std::size_t>(b)]) << (8 * b);
+    out[i] = std::bit_cast<double>(bits);
+  }
+  return out;
+}
+
+json obstacles_to_json(const LocalObstacles& o) {
+  auto list = [](const std::vector<LocalObstacle>& v) {
+    json a = json::array();
+    for (const LocalObstacle& x : v)
+      a.push_back({{"name", x.name}, {"p", {x.p_FO.x(), x.p_FO.y(), x.p_FO.z()}}, {"r", x.radius}});
+    return a;
+  };
+  return json{{"init", list(o.init)}, {"goal", list(o.goal)}};
+}
+
+LocalObstacles obstacles_from_json(const std::string& text, const std::string& what) {
+  LocalObstacles out;
+  try {
+    const json j = json::parse(text);
+    auto list = [&](const char* key, std::vector<LocalObstacle>& v) {
+      for (const json& x : j.at(key)) {
+        LocalObstacle o;
+        o.name = x.at("name").get<std::string>();
+        const json& p = x.at("p");
+        AGP_DEMAND(p.is_array() && p.size() == 3, what << ": obstacle position is not 3 numbers");
+        o.p_FO = Vec3(p[0].get<double>(), p[1].get<double>(), p[2].get<double>());
+        o.radius = x.at("r").get<double>();
+        v.push_back(std::move(o));
+      }
+    };
+    list("init", out.init);
+    list("goal", out.goal);
+  } catch (const json::exception& e) {
+    AGP_THROW(what << ": obstacles are not valid JSON of the agp schema: " << e.what());
+  }
+  return out;
+}
+
+std::string utc_now_iso8601() {
+  const auto now = std::chrono::system_clock::now();
+  const std::time_t t = std::chrono::system_clock::to_time_t(now);
+  const auto ms = std::chrono::duration_cast<std::chrono::milliseconds>(now.time_since_epoch()) % 1000;
+  std::tm tm{};
+  gmtime_r(&t, &tm);
+  char buf[40];
+  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%S", &tm);
+  char out[48];
+  std::snprintf(out, sizeof out, "%s.%03dZ", buf, static_cast<int>(ms.count()));
+  return out;
+}
+
+std::string format_range(double v) {
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.17g", v);
+  return buf;
+}
+
+constexpr const char* kFormatName = "agp-task-database";
+
+constexpr const char* kSchemaSql = R"sql(
+CREATE TABLE meta (
+  key   TEXT PRIMARY KEY,
+  value TEXT NOT NULL
+) WITHOUT ROWID;
+CREATE TABLE tasks (
+  id                    INTEGER PRIMARY KEY,
+  created_at            TEXT    NOT NULL,
+  scenario              TEXT    NOT NULL,
+  source                TEXT    NOT NULL CHECK (source IN ('scratch', 'guided')),
+  example_id            INTEGER,
+  nq                    INTEGER NOT NULL CHECK (nq > 0),
+  init                  BLOB    NOT NULL,
+  goal                  BLOB    NOT NULL,
+  num_attractors        INTEGER NOT NULL CHECK (num_attractors >= 0),
+  attractors            BLOB    NOT NULL,
+  validation_insertions INTEGER NOT NULL,
+  obstacles             TEXT    NOT NULL
+);
+)sql";
+
+}  // namespace
+
+struct TaskDatabase::Sqlite {
+  sqlite3* db = nullptr;
+  ~Sqlite() {
+    if (db != nullptr) sqlite3_close_v2(db);
+  }
+};
+
+TaskDatabase::TaskDatabase(const std::string& path, const ConfigSpace& space,
+                           const ModelSignature& signature, const TaskDatabaseOptions& options)
+    : db_(std::make_unique<Sqlite>()),
+      path_(path.empty() ? std::string(":memory:") : path),
+      signature_(signature),
+      options_(options),
+      index_(space) {
+  options_.validate();
+  AGP_DEMAND(signature.nq == space.nq(),
+             "task database '" << path_ << "': the model signature says nq = " << signature.nq
+                               << " but the configuration space has nq = " << space.nq());
+  const std::string& file = path_;
+  const bool memory = file == ":memory:";
+  int flags = options_.read_only ? SQLITE_OPEN_READONLY : SQLITE_OPEN_READWRITE;
+  if (!options_.read_only && options_.create_if_missing) flags |= SQLITE_OPEN_CREATE;
+  flags |= SQLITE_OPEN_NOMUTEX;
+  const int rc = sqlite3_open_v2(file.c_str(), &db_->db, flags, nullptr);
+  if (rc != SQLITE_OK) {
+    const std::string why = db_->db != nullptr ? sqlite3_errmsg(db_->db) : sqlite3_errstr(rc);
+    AGP_THROW("cannot open task database '" << file << "': " << why);
+  }
+  sqlite3* db = db_->db;
+  sqlite3_extended_result_codes(db, 1);
+  sqlite3_busy_timeout(db, options_.busy_timeout_ms);
+
+  // What is this file? A file that is not SQLite fails on its first read (SQLITE_NOTADB).
+  std::int64_t application_id = 0, user_version = 0, objects = 0;
+  try {
+    {
+      Statement s(db, "PRAGMA application_id", file);
+      if (s.step(file)) application_id = sqlite3_column_int64(s.get(), 0);
+    }
+    {
+      Statement s(db, "PRAGMA user_version", file);
+      if (s.step(file)) user_version = sqlite3_column_int64(s.get(), 0);
+    }
+    {
+      Statement s(db, "SELECT count(*) FROM sqlite_master", file);
+      if (s.step(file)) objects = sqlite3_column_int64(s.get(), 0);
+    }
+  } catch (const Error& e) {
+    AGP_THROW("'" << file << "' is not an agp task database (" << e.what() << ")");
+  }
+
+  const bool fresh = application_id == 0 && user_version == 0 && objects == 0;
+  if (fresh) {
+    AGP_DEMAND(!options_.read_only,
+               "task database '" << file << "' is empty and opened read-only: nothing to read");
+    // Create the schema and its identity in one transaction: a crash leaves an empty file.
+    exec(db, "BEGIN IMMEDIATE", file);
+    try {
+      exec(db, kSchemaSql, file);
+      exec(db, "PRAGMA application_id = " + std::to_string(kApplicationId), file);
+      exec(db, "PRAGMA user_version = " + std::to_string(kSchemaVersion), file);
+      Statement ins(db, "INSERT INTO meta (key, value) VALUES (?1, ?2)", file);
+      const std::pair<std::string, std::string> meta[] = {
+          {"format", kFormatName},
+          {"schema_version", std::to_string(kSchemaVersion)},
+          {"model_name", signature_.model_name},
+          {"group_name", signature_.group_name},
+          {"model_signature", signature_.hash_hex()},
+          {"nq", std::to_string(signature_.nq)},
+          {"obstacle_frame", std::string(to_string(options_.frames.frame))},
+          {"obstacle_range", format_range(options_.frames.range)},
+          {"created_at", utc_now_iso8601()},
+          {"created_by", std::string("agp ") + kVersion},
+      };
+      for (const auto& [k, v] : meta) {
+        sqlite3_reset(ins.get());
+        sqlite3_bind_text(ins.get(), 1, k.c_str(), -1, SQLITE_TRANSIENT);
+        sqlite3_bind_text(ins.get(), 2, v.c_str(), -1, SQLITE_TRANSIENT);
+        ins.step(file);
+      }
+      exec(db, "COMMIT", file);
+    } catch (...) {
+      sqlite3_exec(db, "ROLLBACK", nullptr, nullptr, nullptr);
+      throw;
+    }
+  } else {
+    AGP_DEMAND(application_id == kApplicationId,
+               "'" << file << "' is not an agp task database (SQLite application_id " << application_id
+                   << ", expected " << kApplicationId << ")");
+    AGP_DEMAND(user_version == kSchemaVersion,
+               "task database '" << file << "' has schema version " << user_version
+                                 << "; this agp reads version " << kSchemaVersion
+                                 << (user_version > kSchemaVersion ? " (made by a newer agp)"
+                                                                   : " (made by an older agp)"));
+  }
+
+  // Identity: model, group and frames must match.
+  std::vector<std::pair<std::string, std::string>> meta;
+  {
+    Statement s(db, "SELECT key, value FROM meta", file);
+    while (s.step(file)) {
+      const auto* k = reinterpret_cast<const char*>(sqlite3_column_text(s.get(), 0));
+      const auto* v = reinterpret_cast<const char*>(sqlite3_column_text(s.get(), 1));
+      meta.emplace_back(k != nullptr ? k : "", v != nullptr ? v : "");
+    }
+  }
+  auto get = [&](const std::string& key) -> std::string {
+    for (const auto& [k, v] : meta)
+      if (k == key) return v;
+    AGP_THROW("task database '" << file << "' has no '" << key << "' entry in its meta table");
+  };
+  AGP_DEMAND(get("format") == kFormatName,
+             "'" << file << "' is not an agp task database (format '" << get("format") << "')");
+  const std::string their_hash = get("model_signature");
+  const std::string their_model = get("model_name");
+  const std::string their_group = get("group_name");
+  if (their_hash != signature_.hash_hex() || their_group != signature_.group_name ||
+      get("nq") != std::to_string(signature_.nq)) {
+    AGP_THROW("task database '" << file << "' was made for model '" << their_model << "', group '"
+                                << their_group << "' (signature " << their_hash
+                                << "), not for model '" << signature_.model_name << "', group '"
+                                << signature_.group_name << "' (signature "
+                                << signature_.hash_hex()
+                                << "); use another --db file for this robot");
+  }
+  const std::string their_frame = get("obstacle_frame");
+  const std::string their_range = get("obstacle_range");
+  if (their_frame != to_string(options_.frames.frame) ||
+      their_range != format_range(options_.frames.range)) {
+    AGP_THROW("task database '" << file << "' stores obstacles in frame " << their_frame
+                                << " with range " << their_range << " m, not in frame "
+                                << to_string(options_.frames.frame) << " with range "
+                                << format_range(options_.frames.range)
+                                << " m; use the same settings or another database");
+  }
+
+  if (!options_.read_only && !memory) {
+    // WAL: readers never block the writer and a commit is one append to the log.
+    Statement s(db, "PRAGMA journal_mode = WAL", file);
+    s.step(file);
+  }
+  exec(db, options_.durable ? "PRAGMA synchronous = FULL" : "PRAGMA synchronous = NORMAL", file);
+
+  // Load every task into memory.
+  Statement s(db,
+              "SELECT id, created_at, scenario, source, example_id, nq, init, goal, num_attractors, "
+              "attractors, validation_insertions, obstacles FROM tasks ORDER BY id",
+              file);
+  const int nq = space.nq();
+  while (s.step(file)) {
+    sqlite3_stmt* st = s.get();
+    TaskRecord r;
+    r.id = sqlite3_column_int64(st, 0);
+    const std::string what = "task database '" + file + "', task " + std::to_string(r.id);
+    auto text = [&](int col) {
+      const auto* t = reinterpret_cast<const char*>(sqlite3_column_text(st, col));
+      return std::string(t != nullptr ? t : "");
+    };
+    auto blob = [&](int col, const char* name) {
+      const void* b = sqlite3_column_blob(st, col);
+      const int bytes = sqlite3_column_bytes(st, col);
+      AGP_DEMAND(bytes % 8 == 0, what << ": " << name << " holds " << bytes
+                                      << " bytes, not a whole number of doubles");
+      return bytes == 0 ? std::vector<double>{} : decode_doubles(b, bytes);
+    };
+    r.created_at = text(1);
+    r.scenario = text(2);
+    try {
+      r.source = task_source_from_string(text(3));
+    } catch (const Error& e) {
+      AGP_THROW(what << ": " << e.what());
+    }
+    r.example_id = sqlite3_column_int64(st, 4);
+    AGP_DEMAND(sqlite3_column_int64(st, 5) == nq,
+               what << ": nq = " << sqlite3_column_int64(st, 5) << ", the group has " << nq);
+    const std::vector<double> init = blob(6, "init"), goal = blob(7, "goal");
+    AGP_DEMAND(static_cast<int>(init.size()) == nq && static_cast<int>(goal.size()) == nq,
+               what << ": init/goal hold " << init.size() << "/" << goal.size()
+                    << " values, expected " << nq);
+    r.c_init = Eigen::Map<const VecX>(init.data(), nq);
+    r.c_goal = Eigen::Map<const VecX>(goal.data(), nq);
+    r.attractors = blob(9, "attractors");
+    AGP_DEMAND(static_cast<std::int64_t>(r.attractors.size()) ==
+                   sqlite3_column_int64(st, 8) * nq,
+               what << ": attractors hold " << r.attractors.size() << " values, expected "
+                    << sqlite3_column_int64(st, 8) << " x " << nq);
+    r.validation_insertions = sqlite3_column_int(st, 10);
+    r.obstacles = obstacles_from_json(text(11), what);
+    try {
+      r.validate(nq, what);
+    } catch (const Error& e) {
+      AGP_THROW(e.what());
+    }
+    index_.add_unindexed(std::move(r));
+  }
+  index_.rebuild();
+}
+
+TaskDatabase::~TaskDatabase() = default;
+TaskDatabase::TaskDatabase(TaskDatabase&&) noexcept = default;
+TaskDatabase& TaskDatabase::operator=(TaskDatabase&&) noexcept = default;
+
+std::int64_t TaskDatabase::insert(TaskRecord record) {
+  const std::string& file = path_;
+  AGP_DEMAND(db_ && db_->db != nullptr, "task database '" << file << "' is closed");
+  AGP_DEMAND(!options_.read_only, "task database '" << file << "' is opened read-only");
+  record.validate(signature_.nq, "task database '" + file + "', new task");
+  record.created_at = utc_now_iso8601();
+  sqlite3* db = db_->db;
+  const std::string init = encode_doubles(record.c_init.data(), static_cast<std::size_t>(record.nq()));
+  const std::string goal = encode_doubles(record.c_goal.data(), static_cast<std::size_t>(record.nq()));
+  const std::string attractors = encode_doubles(record.attractors.data(), record.attractors.size());
+  const std::string obstacles = obstacles_to_json(record.obstacles).dump();
+
+  // One transaction per task: either the whole row is committed or nothing is.
+  exec(db, "BEGIN IMMEDIATE", file);
+  try {
+    Statement s(db,
+                "INSERT INTO tasks (created_at, scenario, source, example_id, nq, init, goal, "
+                "num_attractors, attractors, validation_insertions, obstacles) "
+                "VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11)",
+                file);
+    sqlite3_stmt* st = s.get();
+    const std::string source(to_string(record.source));
+    sqlite3_bind_text(st, 1, record.created_at.c_str(), -1, SQLITE_TRANSIENT);
+    sqlite3_bind_text(st, 2, record.scenario.c_str(), -1, SQLITE_TRANSIENT);
+    sqlite3_bind_text(st, 3, source.c_str(), -1, SQLITE_TRANSIENT);
+    if (record.example_id != 0)
+      sqlite3_bind_int64(st, 4, record.example_id);
+    else
+      sqlite3_bind_null(st, 4);
+    sqlite3_bind_int(st, 5, record.nq());
+    sqlite3_bind_blob(st, 6, init.data(), static_cast<int>(init.size()), SQLITE_TRANSIENT);
+    sqlite3_bind_blob(st, 7, goal.data(), static_cast<int>(goal.size()), SQLITE_TRANSIENT);
+    sqlite3_bind_int(st, 8, record.num_attractors());
+    sqlite3_bind_blob(st, 9, attractors.data(), static_cast<int>(attractors.size()),
+                      SQLITE_TRANSIENT);
+    sqlite3_bind_int(st, 10, record.validation_insertions);
+    sqlite3_bind_text(st, 11, obstacles.c_str(), -1, SQLITE_TRANSIENT);
+    s.step(file);
+    record.id = sqlite3_last_insert_rowid(db);
+    exec(db, "COMMIT", file);
+  } catch (...) {
+    sqlite3_exec(db, "ROLLBACK", nullptr, nullptr, nullptr);
+    throw;
+  }
+  const std::int64_t id = record.id;
+  index_.add(std::move(record));
+  return id;
+}
+
+}  // namespace agp

@@ -1,0 +1,234 @@
+#include "agp/experience/guided_planning.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <vector>
+
+#include "agp/planning/rrt_connect.hpp"
+#include "planning/toy_world.hpp"
+
+namespace agp {
+namespace {
+
+using test::BoxChecker;
+using test::BoxSpace;
+
+// The 7D narrow passage: a wall across coordinate 0 whose gap is 0.08 wide in coordinates
+// 1..3 around 0.5; start and goal are on either side, away from the gap.
+struct World {
+  BoxSpace space{7, 0.0, 1.0};
+  std::vector<test::Box> boxes = test::wall_with_gap(7, 0.45, 0.55, 0.04, 3);
+  BoxChecker checker{7, boxes, 0.01};
+  std::vector<double> start = test::config(7, 0.1, 0.2);
+  std::vector<double> goal = test::config(7, 0.9, 0.3);
+};
+
+GuidedPlanningSettings settings_for(std::uint64_t seed, std::uint64_t iterations) {
+  GuidedPlanningSettings s;
+  s.planner.seed = seed;
+  s.planner.max_iterations = iterations;
+  s.planner.time_limit_s = 0.0;
+  s.planner.range = 0.1;
+  // The toy world is a unit cube: scale the Gaussian schedule to it.
+  s.radius_first = 0.01;
+  s.threshold1 = 0.2;
+  s.threshold2 = 0.05;
+  return s;
+}
+
+// The attractors of a solution: the interior waypoints of a path whose straight segments are
+// valid (what attractor extraction's validation step guarantees, thesis 2.3.2).
+Path interior(const Path& p) {
+  Path a(static_cast<int>(p.nq()));
+  for (std::size_t i = 1; i + 1 < p.size(); ++i) a.push_back(p[i]);
+  return a;
+}
+
+TEST(GuidedPlanning, WithoutAttractorsIsRrtConnect) {
+  World w1, w2;
+  const GuidedPlanningSettings s = settings_for(11, 50000);
+  const PlannerResult g = guided_plan(w1.space, w1.checker, w1.start, w1.goal, Path(7), s);
+  const PlannerResult r = rrt_connect(w2.space, w2.checker, w2.start, w2.goal, s.planner);
+  ASSERT_TRUE(g.solved());
+  EXPECT_TRUE(g.raw_path == r.raw_path);
+  EXPECT_TRUE(g.path == r.path);
+  EXPECT_EQ(g.stats.iterations, r.stats.iterations);
+  EXPECT_EQ(g.stats.collision_checks, r.stats.collision_checks);
+}
+
+// Thesis 2.3.2: "If we apply the sequence of valid straight segments to the same task in the
+// same environment, the solution path will be trivially solved by the attractors."
+TEST(GuidedPlanning, ReplayingASolvedTaskWithItsOwnAttractorsIsAlmostImmediate) {
+  std::uint64_t scratch_iterations = 0, scratch_checks = 0;
+  std::uint64_t replay_iterations[2] = {0, 0}, replay_checks[2] = {0, 0};
+  for (std::uint64_t seed = 1; seed <= 6; ++seed) {
+    World w;
+    const GuidedPlanningSettings s = settings_for(seed, 50000);
+    const PlannerResult scratch = rrt_connect(w.space, w.checker, w.start, w.goal, s.planner);
+    ASSERT_TRUE(scratch.solved());
+    scratch_iterations += scratch.stats.iterations;
+    scratch_checks += scratch.stats.search_collision_checks;
+    // The attractors of the simplified path (few) and of the raw path (many).
+    for (int which = 0; which < 2; ++which) {
+      const Path& solution = which == 0 ? scratch.path : scratch.raw_path;
+      const Path attractors = interior(solution);
+      World w2;
+      GuidedPlanningSettings s2 = s;
+      s2.planner.seed = seed + 100;  // not the seed that found the solution
+      const PlannerResult replay =
+          guided_plan(w2.space, w2.checker, w2.start, w2.goal, attractors, s2);
+      ASSERT_TRUE(replay.solved()) << to_string(replay.status);
+      // Each tree walks its segments in steps of `range` and the trees meet in the middle:
+      // about length / range iterations in all, plus one per attractor switch. Allow twice.
+      const double bound = 2.0 * (path_length(w.space, solution) / s.planner.range +
+                                  static_cast<double>(attractors.size()) + 2.0);
+      EXPECT_LE(static_cast<double>(replay.stats.iterations), bound)
+          << "seed " << seed << ", " << attractors.size() << " attractors";
+      // Expansions towards an attractor may fail when the closest node to it is off the
+      // segment (e.g. a shortcut vertex hugging the wall), but hardly ever.
+      EXPECT_LE(replay.stats.radius_increases, 2u);
+      replay_iterations[which] += replay.stats.iterations;
+      replay_checks[which] += replay.stats.search_collision_checks;
+      BoxChecker oracle(7, w.boxes, 0.001);
+      EXPECT_TRUE(is_path_valid(w.space, oracle, replay.path, 0.001));
+      EXPECT_TRUE(is_path_valid(w.space, oracle, replay.raw_path, 0.001));
+    }
+  }
+  // Much cheaper than planning from scratch (search only: post-processing is common to both).
+  for (int which = 0; which < 2; ++which) {
+    EXPECT_LT(replay_iterations[which] * 10, scratch_iterations) << which;
+    EXPECT_LT(replay_checks[which] * 3, scratch_checks) << which;
+  }
+}
+
+TEST(GuidedPlanning, SameSeedAndBudgetSamePathBitForBit) {
+  World w0;
+  const PlannerResult scratch =
+      rrt_connect(w0.space, w0.checker, w0.start, w0.goal, settings_for(4, 50000).planner);
+  ASSERT_TRUE(scratch.solved());
+  Path attractors = interior(scratch.path);
+  // Perturb the attractors so that the Gaussians (and the RNG) are exercised.
+  for (std::size_t i = 0; i < attractors.size(); ++i) attractors[i][4] += 0.05;
+  World w1, w2;
+  const GuidedPlanningSettings s = settings_for(8, 50000);
+  const PlannerResult a = guided_plan(w1.space, w1.checker, w1.start, w1.goal, attractors, s);
+  const PlannerResult b = guided_plan(w2.space, w2.checker, w2.start, w2.goal, attractors, s);
+  ASSERT_TRUE(a.solved());
+  EXPECT_TRUE(a.raw_path == b.raw_path);
+  EXPECT_TRUE(a.path == b.path);
+  EXPECT_EQ(a.stats.iterations, b.stats.iterations);
+  EXPECT_EQ(a.stats.collision_checks, b.stats.collision_checks);
+}
+
+// An obstacle moved onto part of the old solution (thesis 2.3.4: "a large portion of the path
+// is still reusable"): the blocked attractors make expansions fail, the radius grows, sampling
+// turns uniform, and the task is still solved.
+TEST(GuidedPlanning, BlockedAttractorsFallBackToWiderSampling) {
+  World w0;
+  const GuidedPlanningSettings s = settings_for(5, 100000);
+  const PlannerResult scratch = rrt_connect(w0.space, w0.checker, w0.start, w0.goal, s.planner);
+  ASSERT_TRUE(scratch.solved());
+  const Path attractors = interior(scratch.raw_path);
+  ASSERT_GE(attractors.size(), 3u);
+  // A box around an attractor away from the wall (so the passage stays open) and from the
+  // start and goal.
+  World w;
+  test::Box block{std::vector<double>(7), std::vector<double>(7)};
+  bool found = false;
+  for (std::size_t k = 0; k < attractors.size() && !found; ++k) {
+    const ConfigView a = attractors[k];
+    for (std::size_t i = 0; i < 7; ++i) {
+      block.lo[i] = a[i] - 0.03;
+      block.hi[i] = a[i] + 0.03;
+    }
+    found = !(block.hi[0] > 0.44 && block.lo[0] < 0.56) && !block.contains(w.start) &&
+            !block.contains(w.goal);
+  }
+  ASSERT_TRUE(found);
+  w.boxes.push_back(block);
+  w.checker = BoxChecker(7, w.boxes, 0.01);
+  const PlannerResult r = guided_plan(w.space, w.checker, w.start, w.goal, attractors, s);
+  ASSERT_TRUE(r.solved()) << to_string(r.status);
+  EXPECT_GT(r.stats.radius_increases, 0u);
+  BoxChecker oracle(7, w.boxes, 0.001);
+  EXPECT_TRUE(is_path_valid(w.space, oracle, r.path, 0.001));
+}
+
+TEST(GuidedPlanning, InterpolationTestSolvesAVisibleGoalAtTheFirstIteration) {
+  BoxSpace space(3, -1.0, 1.0);
+  BoxChecker checker(3, {}, 0.05);
+  const std::vector<double> start(3, -0.5), goal(3, 0.5);
+  Path attractors(3);
+  attractors.push_back(std::vector<double>{0.9, -0.9, 0.0});
+  const PlannerResult r = guided_plan(space, checker, start, goal, attractors, settings_for(0, 10));
+  ASSERT_TRUE(r.solved());
+  EXPECT_EQ(r.stats.iterations, 1u);
+  EXPECT_EQ(r.raw_path.size(), 2u);  // MAKEPATH(root, root): the straight edge
+  EXPECT_EQ(r.stats.interpolation_tests, 1u);
+}
+
+TEST(GuidedPlanning, InvalidInputsAnswerAtOnce) {
+  World w;
+  GuidedPlanningSettings s = settings_for(0, 0);
+  s.planner.time_limit_s = 1e6;  // a search would hang the test
+  Path good(7);
+  good.push_back(test::config(7, 0.5, 0.5));
+  Path nan_attractor(7);
+  nan_attractor.push_back(test::config(7, std::numeric_limits<double>::quiet_NaN(), 0.5));
+  Path outside(7);
+  outside.push_back(test::config(7, 2.0, 0.5));
+  Path wrong(3);
+  wrong.push_back(std::vector<double>{0.5, 0.5, 0.5});
+  const std::vector<double> in_wall = test::config(7, 0.5, 0.2);
+  auto expect = [&](const std::vector<double>& start, const std::vector<double>& goal,
+                    const Path& a, const GuidedPlanningSettings& gs, PlanStatus status) {
+    const PlannerResult r = guided_plan(w.space, w.checker, start, goal, a, gs);
+    EXPECT_EQ(r.status, status) << r.message;
+    EXPECT_EQ(r.stats.iterations, 0u);
+    EXPECT_FALSE(r.message.empty());
+  };
+  expect(w.start, w.goal, nan_attractor, s, PlanStatus::kInvalidInput);
+  expect(w.start, w.goal, outside, s, PlanStatus::kInvalidInput);
+  expect(w.start, w.goal, wrong, s, PlanStatus::kInvalidInput);
+  expect(in_wall, w.goal, good, s, PlanStatus::kInvalidStart);
+  expect(w.start, in_wall, good, s, PlanStatus::kInvalidGoal);
+  expect(in_wall, w.goal, Path(7), s, PlanStatus::kInvalidStart);  // via RRT-Connect
+  GuidedPlanningSettings bad = s;
+  bad.threshold2 = 0.0;
+  expect(w.start, w.goal, good, bad, PlanStatus::kInvalidInput);
+  bad = s;
+  bad.radius_factor = 1.0;
+  expect(w.start, w.goal, good, bad, PlanStatus::kInvalidInput);
+  bad = s;
+  bad.radius_growth = RadiusGrowth::kAdditive;
+  bad.radius_increment = -1.0;
+  expect(w.start, w.goal, good, bad, PlanStatus::kInvalidInput);
+  EXPECT_THROW(bad.validate(), Error);
+  // Attractors as vectors.
+  const std::vector<VecX> vectors{VecX::Constant(3, 0.5)};
+  const PlannerResult r =
+      guided_plan(w.space, w.checker, w.start, w.goal, std::span<const VecX>(vectors), s);
+  EXPECT_EQ(r.status, PlanStatus::kInvalidInput);
+}
+
+TEST(GuidedPlanning, AdditiveScheduleAndUniformAfterLastAlsoSolve) {
+  World w0;
+  GuidedPlanningSettings s = settings_for(6, 100000);
+  const PlannerResult scratch = rrt_connect(w0.space, w0.checker, w0.start, w0.goal, s.planner);
+  ASSERT_TRUE(scratch.solved());
+  Path attractors = interior(scratch.path);
+  for (std::size_t i = 0; i < attractors.size(); ++i) attractors[i][5] += 0.1;
+  s.radius_growth = RadiusGrowth::kAdditive;
+  s.radius_increment = 0.02;
+  s.after_last = AfterLastAttractor::kUniform;
+  World w;
+  const PlannerResult r = guided_plan(w.space, w.checker, w.start, w.goal, attractors, s);
+  ASSERT_TRUE(r.solved());
+  BoxChecker oracle(7, w.boxes, 0.001);
+  EXPECT_TRUE(is_path_valid(w.space, oracle, r.path, 0.001));
+}
+
+}  // namespace
+}  // namespace agp

@@ -1,0 +1,430 @@
+// Task database (thesis 2.3.1, issue item 4): the in-memory index answers exactly what the
+// linear scan of task_comparison answers; SQLite round trip, schema identity and refusals,
+// failed inserts that leave the file intact.
+
+#include <gtest/gtest.h>
+#include <sqlite3.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "agp/core/error.hpp"
+#include "agp/experience/task_database.hpp"
+#include "experience_test_util.hpp"
+
+namespace agp {
+namespace {
+
+namespace fs = std::filesystem;
+using test::make_arm;
+using test::make_arm_group;
+using test::random_task;
+
+// A fresh folder per test, removed at the end.
+class TempDir {
+ public:
+  TempDir() {
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    path_ = fs::temp_directory_path() /
+            ("agp_experience_" + std::to_string(::getpid()) + "_" + info->name());
+    fs::remove_all(path_);
+    fs::create_directories(path_);
+  }
+  ~TempDir() { fs::remove_all(path_); }
+  std::string file(const std::string& name) const { return (path_ / name).string(); }
+
+ private:
+  fs::path path_;
+};
+
+// Raw SQLite access for the tests that tamper with a file.
+void raw_exec(const std::string& file, const std::string& sql) {
+  sqlite3* db = nullptr;
+  ASSERT_EQ(sqlite3_open(file.c_str(), &db), SQLITE_OK);
+  char* err = nullptr;
+  const int rc = sqlite3_exec(db, sql.c_str(), nullptr, nullptr, &err);
+  EXPECT_EQ(rc, SQLITE_OK) << (err ? err : "");
+  sqlite3_free(err);
+  sqlite3_close(db);
+}
+
+std::string raw_query(const std::string& file, const std::string& sql) {
+  sqlite3* db = nullptr;
+  EXPECT_EQ(sqlite3_open(file.c_str(), &db), SQLITE_OK);
+  sqlite3_stmt* st = nullptr;
+  EXPECT_EQ(sqlite3_prepare_v2(db, sql.c_str(), -1, &st, nullptr), SQLITE_OK);
+  std::string out;
+  if (sqlite3_step(st) == SQLITE_ROW) {
+    const auto* t = reinterpret_cast<const char*>(sqlite3_column_text(st, 0));
+    out = t ? t : "";
+  }
+  sqlite3_finalize(st);
+  sqlite3_close(db);
+  return out;
+}
+
+std::string error_of(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+
+struct ArmFixture : ::testing::Test {
+  Model model = make_arm();
+  Group group = make_arm_group(model);
+  ConfigSpace space{model, group};
+  ModelSignature signature = model_signature(model, group);
+};
+
+// ---------------------------------------------------------------------------- embedding
+
+using TaskIndexTest = ArmFixture;
+
+TEST_F(TaskIndexTest, AnswersExactlyAsTheLinearScan) {
+  // Clustered tasks (as a scenario makes them: a few start regions, goals around shelves) plus
+  // uniform ones; queries near clusters and uniform; several thresholds and weights.
+  Rng rng(42);
+  std::vector<VecX> centres;
+  for (int c = 0; c < 6; ++c) centres.push_back(test::random_arm_config(rng));
+  std::vector<TaskRecord> tasks;
+  TaskIndex index(space);
+  for (int i = 0; i < 3000; ++i) {
+    TaskRecord r = random_task(rng, 2, 3);
+    if (i % 5 != 0) {
+      r.c_init = test::perturbed_arm_config(rng, centres[rng.uniform_index(3)], 0.15);
+      r.c_goal = test::perturbed_arm_config(rng, centres[3 + rng.uniform_index(3)], 0.15);
+    }
+    r.id = i + 1;
+    tasks.push_back(r);
+    index.add(r);
+  }
+  index.rebuild();
+  std::vector<TaskComparisonSettings> settings(3);
+  settings[1].max_distance = std::numeric_limits<double>::infinity();
+  settings[2].h1 = 2.0;
+  settings[2].h2 = 0.5;
+  settings[2].max_distance = 1.0;
+  std::size_t evaluated = 0, queries = 0, found = 0;
+  for (int q = 0; q < 300; ++q) {
+    VecX ci = test::random_arm_config(rng), cg = test::random_arm_config(rng);
+    if (q % 3 != 0) {
+      ci = test::perturbed_arm_config(rng, centres[rng.uniform_index(3)], 0.2);
+      cg = test::perturbed_arm_config(rng, centres[3 + rng.uniform_index(3)], 0.2);
+    }
+    const LocalObstacles obs = test::random_obstacles(rng, 3);
+    const ConfigView i(ci.data(), 6), g(cg.data(), 6);
+    for (const TaskComparisonSettings& s : settings) {
+      double best = 0;
+      const std::ptrdiff_t linear = pick_example_linear(space, i, g, obs, tasks, s, &best);
+      const ExampleMatch m = index.pick(i, g, obs, s);
+      ASSERT_EQ(m.index, linear) << "query " << q;
+      if (linear >= 0) {
+        EXPECT_EQ(m.distance.total, best);
+        EXPECT_EQ(m.id, tasks[static_cast<std::size_t>(linear)].id);
+        ++found;
+      } else {
+        EXPECT_TRUE(std::isinf(m.distance.total));
+      }
+      evaluated += m.evaluated;
+      ++queries;
+    }
+  }
+  EXPECT_GT(found, queries / 3);
+  // The bounds prune: on average far fewer exact distances than tasks.
+  EXPECT_LT(evaluated / queries, tasks.size() / 5) << "mean evaluated " << evaluated / queries;
+}
+
+TEST_F(TaskIndexTest, UnindexedTailAndIncrementalAdds) {
+  Rng rng(7);
+  std::vector<TaskRecord> tasks;
+  TaskIndex index(space);
+  TaskComparisonSettings s;
+  s.max_distance = std::numeric_limits<double>::infinity();
+  for (int i = 0; i < 400; ++i) {
+    TaskRecord r = random_task(rng, 1, 2);
+    r.id = i + 1;
+    tasks.push_back(r);
+    index.add(r);  // rebuilds itself every kMaxUnindexed adds; in between the tail is scanned
+    const VecX ci = test::random_arm_config(rng), cg = test::random_arm_config(rng);
+    const LocalObstacles obs = test::random_obstacles(rng, 2);
+    const ConfigView a(ci.data(), 6), b(cg.data(), 6);
+    ASSERT_EQ(index.pick(a, b, obs, s).index, pick_example_linear(space, a, b, obs, tasks, s))
+        << "after " << i + 1 << " tasks";
+  }
+  EXPECT_EQ(index.size(), 400u);
+  index.clear();
+  EXPECT_FALSE(index.pick(tasks[0].init(), tasks[0].goal(), {}, s).found());
+}
+
+TEST_F(TaskIndexTest, FindsATaskAtDistanceZeroAndRejectsBadQueries) {
+  Rng rng(3);
+  TaskIndex index(space);
+  std::vector<TaskRecord> tasks;
+  for (int i = 0; i < 200; ++i) {
+    tasks.push_back(random_task(rng, 0, 2));
+    tasks.back().id = 100 + i;
+    index.add(tasks.back());
+  }
+  const TaskRecord& t = tasks[57];
+  const ExampleMatch m = index.pick(t.init(), t.goal(), t.obstacles, {});
+  EXPECT_EQ(m.index, 57);
+  EXPECT_EQ(m.id, 157);
+  EXPECT_NEAR(m.distance.total, 0.0, 1e-7);  // acos near 1 is worth ~1e-8 rad
+  // Equal rotations written q and -q are the same configuration.
+  VecX flipped = t.c_init;
+  flipped.head<4>() *= -1.0;
+  EXPECT_EQ(index.pick(ConfigView(flipped.data(), 6), t.goal(), t.obstacles, {}).index, 57);
+  const double five[5] = {};
+  EXPECT_THROW(index.pick(ConfigView(five, 5), t.goal(), {}, {}), Error);
+  TaskRecord bad = tasks[0];
+  bad.c_goal.resize(4);
+  EXPECT_THROW(index.add(bad), Error);
+  bad = tasks[0];
+  bad.attractors.push_back(1.0);  // not a multiple of nq
+  EXPECT_THROW(index.add(bad), Error);
+}
+
+// ---------------------------------------------------------------------------- SQLite
+
+using TaskDatabaseTest = ArmFixture;
+
+TEST_F(TaskDatabaseTest, RoundTripKeepsEveryFieldBitForBit) {
+  TempDir dir;
+  const std::string file = dir.file("tasks.db");
+  Rng rng(11);
+  std::vector<TaskRecord> written;
+  {
+    TaskDatabase db(file, space, signature);
+    EXPECT_EQ(db.size(), 0u);
+    for (int i = 0; i < 6; ++i) {
+      TaskRecord r = random_task(rng, i, 3);
+      r.source = i % 2 == 0 ? TaskSource::kScratch : TaskSource::kGuided;
+      r.example_id = i % 2 == 0 ? 0 : i;
+      r.validation_insertions = i;
+      r.scenario = std::string("scene \"").append(std::to_string(i)).append("\" ünïcode");
+      r.c_init[4] = 1.0 / 3.0 + i * 1e-17;  // a value that must survive exactly
+      const std::int64_t id = db.insert(r);
+      EXPECT_EQ(id, i + 1);
+      written.push_back(db.index().records().back());
+    }
+    EXPECT_EQ(db.size(), 6u);
+  }
+  EXPECT_EQ(raw_query(file, "PRAGMA journal_mode"), "wal");
+  EXPECT_EQ(raw_query(file, "PRAGMA application_id"), std::to_string(TaskDatabase::kApplicationId));
+  EXPECT_EQ(raw_query(file, "PRAGMA user_version"), std::to_string(TaskDatabase::kSchemaVersion));
+  EXPECT_EQ(raw_query(file, "SELECT value FROM meta WHERE key = 'model_signature'"),
+            signature.hash_hex());
+  EXPECT_EQ(raw_query(file, "SELECT count(*) FROM tasks"), "6");
+
+  TaskDatabase db(file, space, signature);
+  ASSERT_EQ(db.size(), written.size());
+  for (std::size_t i = 0; i < written.size(); ++i) {
+    const TaskRecord& a = written[i];
+    const TaskRecord& b = db.index().record(i);
+    EXPECT_EQ(a.id, b.id);
+    EXPECT_EQ(a.c_init, b.c_init);  // exact
+    EXPECT_EQ(a.c_goal, b.c_goal);
+    EXPECT_EQ(a.attractors, b.attractors);
+    EXPECT_EQ(a.num_attractors(), static_cast<int>(i));
+    EXPECT_EQ(a.obstacles, b.obstacles);
+    EXPECT_EQ(a.scenario, b.scenario);
+    EXPECT_EQ(a.source, b.source);
+    EXPECT_EQ(a.example_id, b.example_id);
+    EXPECT_EQ(a.validation_insertions, b.validation_insertions);
+    EXPECT_EQ(a.created_at, b.created_at);
+    EXPECT_EQ(b.created_at.size(), 24u);  // 2024-01-02T03:04:05.678Z
+  }
+  // Same answers from the reopened database.
+  const TaskRecord& t = written[3];
+  EXPECT_EQ(db.pick(t.init(), t.goal(), t.obstacles, {}).id, t.id);
+  // New ids continue after the old ones.
+  EXPECT_EQ(db.insert(random_task(rng, 1, 1)), 7);
+}
+
+TEST_F(TaskDatabaseTest, InMemoryDatabase) {
+  TaskDatabase db(":memory:", space, signature);
+  Rng rng(1);
+  db.insert(random_task(rng, 2, 2));
+  EXPECT_EQ(db.size(), 1u);
+  TaskDatabase db2("", space, signature);
+  EXPECT_EQ(db2.size(), 0u);
+}
+
+TEST_F(TaskDatabaseTest, OtherSchemaVersionIsRefused) {
+  TempDir dir;
+  const std::string file = dir.file("v.db");
+  { TaskDatabase db(file, space, signature); }
+  raw_exec(file, "PRAGMA user_version = 2");
+  const std::string e = error_of([&] { TaskDatabase db(file, space, signature); });
+  EXPECT_NE(e.find(file), std::string::npos) << e;
+  EXPECT_NE(e.find("schema version 2"), std::string::npos) << e;
+  EXPECT_NE(e.find("newer"), std::string::npos) << e;
+  raw_exec(file, "PRAGMA user_version = 0");
+  EXPECT_THROW(TaskDatabase(file, space, signature), Error);
+}
+
+TEST_F(TaskDatabaseTest, FilesThatAreNotAgpDatabasesAreRefused) {
+  TempDir dir;
+  // Another application's SQLite database.
+  const std::string other = dir.file("other.db");
+  raw_exec(other, "CREATE TABLE t (x); PRAGMA application_id = 1234");
+  std::string e = error_of([&] { TaskDatabase db(other, space, signature); });
+  EXPECT_NE(e.find("not an agp task database"), std::string::npos) << e;
+  EXPECT_NE(e.find(other), std::string::npos) << e;
+  // An SQLite database without an application_id but with tables: not ours either.
+  const std::string plain = dir.file("plain.db");
+  raw_exec(plain, "CREATE TABLE t (x)");
+  EXPECT_THROW(TaskDatabase(plain, space, signature), Error);
+  // A text file.
+  const std::string text = dir.file("notes.txt");
+  std::ofstream(text) << "this is not a database, but it is long enough to have a header....\n"
+                      << std::string(5000, 'x');
+  e = error_of([&] { TaskDatabase db(text, space, signature); });
+  EXPECT_NE(e.find("not an agp task database"), std::string::npos) << e;
+  EXPECT_NE(e.find(text), std::string::npos) << e;
+  // A file that cannot be created.
+  e = error_of([&] { TaskDatabase db(dir.file("no/such/folder/x.db"), space, signature); });
+  EXPECT_NE(e.find("cannot open"), std::string::npos) << e;
+  // A missing file opened read-only or without creation.
+  TaskDatabaseOptions ro;
+  ro.read_only = true;
+  EXPECT_THROW(TaskDatabase(dir.file("missing.db"), space, signature, ro), Error);
+  // An empty file is an empty database: it becomes an agp database.
+  const std::string empty = dir.file("empty.db");
+  std::ofstream(empty).close();
+  EXPECT_NO_THROW(TaskDatabase(empty, space, signature));
+}
+
+TEST_F(TaskDatabaseTest, DatabaseOfAnotherModelOrGroupIsRefused) {
+  TempDir dir;
+  const std::string file = dir.file("arm.db");
+  {
+    TaskDatabase db(file, space, signature);
+    Rng rng(5);
+    db.insert(random_task(rng, 1, 1));
+  }
+  // Same structure, other limits: a different robot for the planner.
+  const Model other = make_arm("toy_arm", 2.0);
+  const Group other_group = make_arm_group(other);
+  const ModelSignature other_sig = model_signature(other, other_group);
+  EXPECT_NE(other_sig.hash, signature.hash);
+  std::string e = error_of([&] { TaskDatabase db(file, ConfigSpace(other, other_group), other_sig); });
+  EXPECT_NE(e.find("was made for model 'toy_arm', group 'arm'"), std::string::npos) << e;
+  EXPECT_NE(e.find(signature.hash_hex()), std::string::npos) << e;
+  EXPECT_NE(e.find(file), std::string::npos) << e;
+  // Another group name on the same model.
+  const Group renamed = make_arm_group(model, "left_arm");
+  EXPECT_THROW(TaskDatabase(file, ConfigSpace(model, renamed), model_signature(model, renamed)),
+               Error);
+  // Other obstacle frames.
+  TaskDatabaseOptions frames;
+  frames.frames.range = 0.8;
+  e = error_of([&] { TaskDatabase db(file, space, signature, frames); });
+  EXPECT_NE(e.find("range"), std::string::npos) << e;
+  // The file is untouched by the refusals.
+  TaskDatabase db(file, space, signature);
+  EXPECT_EQ(db.size(), 1u);
+}
+
+TEST_F(TaskDatabaseTest, SignatureIsStableAndSensitive) {
+  EXPECT_EQ(model_signature(make_arm(), make_arm_group(make_arm())).hash, signature.hash);
+  EXPECT_EQ(signature.hash_hex().size(), 16u);
+  EXPECT_NE(model_signature(make_arm("other_name"), make_arm_group(make_arm("other_name"))).hash,
+            signature.hash);
+  Group moved_tool = group;
+  moved_tool.end_effector.X_LT.translation().z() += 0.01;
+  EXPECT_NE(model_signature(model, moved_tool).hash, signature.hash);
+  Group other_posture = group;  // the held posture is not part of the identity
+  other_posture.fixed_posture.setConstant(0.1);
+  EXPECT_EQ(model_signature(model, other_posture).hash, signature.hash);
+}
+
+TEST_F(TaskDatabaseTest, FailedInsertLeavesTheDatabaseIntact) {
+  TempDir dir;
+  const std::string file = dir.file("intact.db");
+  Rng rng(9);
+  {
+    TaskDatabase db(file, space, signature);
+    for (int i = 0; i < 3; ++i) db.insert(random_task(rng, 2, 2));
+  }
+  // An insert that SQLite aborts mid-transaction (injected with a trigger).
+  raw_exec(file,
+           "CREATE TRIGGER fail_insert BEFORE INSERT ON tasks BEGIN SELECT RAISE(ABORT, 'disk "
+           "full (injected)'); END;");
+  {
+    TaskDatabase db(file, space, signature);
+    const std::string e = error_of([&] { db.insert(random_task(rng, 2, 2)); });
+    EXPECT_NE(e.find("injected"), std::string::npos) << e;
+    EXPECT_NE(e.find(file), std::string::npos) << e;
+    EXPECT_EQ(db.size(), 3u);  // the index did not take it either
+    // The connection is usable afterwards (the transaction was rolled back).
+    raw_exec(file, "DROP TRIGGER fail_insert");
+    EXPECT_EQ(db.insert(random_task(rng, 1, 1)), 4);
+  }
+  // A record refused before any write.
+  {
+    TaskDatabase db(file, space, signature);
+    TaskRecord bad = random_task(rng, 1, 1);
+    bad.c_init[0] = std::nan("");
+    EXPECT_THROW(db.insert(bad), Error);
+    EXPECT_EQ(db.size(), 4u);
+  }
+  // Read-only: refused, file unchanged.
+  {
+    TaskDatabaseOptions ro;
+    ro.read_only = true;
+    TaskDatabase db(file, space, signature, ro);
+    EXPECT_FALSE(db.writable());
+    EXPECT_EQ(db.size(), 4u);
+    EXPECT_THROW(db.insert(random_task(rng, 1, 1)), Error);
+  }
+  EXPECT_EQ(raw_query(file, "SELECT count(*) FROM tasks"), "4");
+  EXPECT_EQ(TaskDatabase(file, space, signature).size(), 4u);
+}
+
+TEST_F(TaskDatabaseTest, CorruptRowsAndFilesAreReportedNotLoaded) {
+  TempDir dir;
+  const std::string file = dir.file("corrupt.db");
+  {
+    TaskDatabase db(file, space, signature);
+    Rng rng(2);
+    for (int i = 0; i < 3; ++i) db.insert(random_task(rng, 1, 1));
+  }
+  raw_exec(file, "UPDATE tasks SET init = x'0102030405' WHERE id = 2");
+  std::string e = error_of([&] { TaskDatabase db(file, space, signature); });
+  EXPECT_NE(e.find("task 2"), std::string::npos) << e;
+  raw_exec(file, "UPDATE tasks SET init = goal, obstacles = '{\"init\": [' WHERE id = 2");
+  e = error_of([&] { TaskDatabase db(file, space, signature); });
+  EXPECT_NE(e.find("task 2"), std::string::npos) << e;
+  EXPECT_NE(e.find("JSON"), std::string::npos) << e;
+  raw_exec(file, "UPDATE tasks SET obstacles = '{\"init\": [], \"goal\": []}', nq = 5 WHERE id = 2");
+  e = error_of([&] { TaskDatabase db(file, space, signature); });
+  EXPECT_NE(e.find("task 2: nq = 5"), std::string::npos) << e;
+  raw_exec(file, "UPDATE tasks SET nq = 6 WHERE id = 2");
+  EXPECT_EQ(TaskDatabase(file, space, signature).size(), 3u);  // repaired
+
+  // A truncated file: the header survives, the pages do not.
+  const std::string cut = dir.file("cut.db");
+  {
+    TaskDatabaseOptions fast;
+    fast.durable = false;  // no fsync per insert: this part is about reading
+    TaskDatabase db(cut, space, signature, fast);
+    Rng rng(4);
+    for (int i = 0; i < 200; ++i) db.insert(random_task(rng, 10, 3));
+  }
+  const auto size = fs::file_size(cut);
+  ASSERT_GT(size, 40000u);
+  fs::resize_file(cut, size / 3);
+  EXPECT_THROW(TaskDatabase(cut, space, signature), Error);
+}
+
+}  // namespace
+}  // namespace agp

@@ -1,0 +1,104 @@
+// agp bench outputs: summary statistics from hand-made records, and the files with their keys.
+#include "agp/io/bench_results.hpp"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+namespace agp {
+namespace {
+
+TEST(BenchResults, PercentileInterpolatesOrderStatistics) {
+  EXPECT_DOUBLE_EQ(percentile({3, 1, 2}, 0.5), 2.0);
+  EXPECT_DOUBLE_EQ(percentile({1, 2, 3, 4}, 0.5), 2.5);
+  EXPECT_DOUBLE_EQ(percentile({1, 2, 3, 4}, 1.0), 4.0);
+  EXPECT_DOUBLE_EQ(percentile({5}, 0.99), 5.0);
+  EXPECT_DOUBLE_EQ(percentile({}, 0.5), 0.0);
+  // 101 values 0..100: the p99 is 99 exactly.
+  std::vector<double> v;
+  for (int i = 100; i >= 0; --i) v.push_back(i);
+  EXPECT_DOUBLE_EQ(percentile(v, 0.99), 99.0);
+}
+
+BenchRun make_run() {
+  BenchRun run;
+  run.scenario = "toy";
+  run.seed = 7;
+  run.tasks = 4;
+  run.time_limit_s = 5;
+  run.machine = "test machine";
+  run.git_sha = "abc";
+  run.command = "agp bench --scenario toy";
+  run.planners = {"agp", "rrtconnect"};
+  for (int t = 0; t < 4; ++t) {
+    BenchRecord a;
+    a.task = t;
+    a.planner = "agp";
+    a.status = t == 3 ? PlanStatus::kTimeout : PlanStatus::kSolved;
+    a.time_s = 0.001 * (t + 1);
+    a.collision_checks = 100 * (t + 1);
+    a.nodes = 10;
+    a.path_length_joint = 2.0;
+    a.path_length_ee_m = 0.5;
+    a.db_entries = static_cast<std::uint64_t>(t < 2 ? t + 1 : 2);
+    run.records.push_back(a);
+    BenchRecord r = a;
+    r.planner = "rrtconnect";
+    r.status = PlanStatus::kSolved;
+    r.time_s = 0.004;
+    r.db_entries = 0;
+    r.path_length_joint = 3.0;
+    run.records.push_back(r);
+  }
+  return run;
+}
+
+TEST(BenchResults, SummaryCountsAndMeans) {
+  const auto s = summarize(make_run());
+  ASSERT_EQ(s.size(), 2u);
+  EXPECT_EQ(s[0].planner, "agp");
+  EXPECT_EQ(s[0].tasks, 4);
+  EXPECT_EQ(s[0].solved, 3);
+  EXPECT_DOUBLE_EQ(s[0].success_rate, 0.75);
+  EXPECT_NEAR(s[0].total_time_s, 0.010, 1e-12);
+  EXPECT_NEAR(s[0].median_ms, 2.5, 1e-9);
+  EXPECT_NEAR(s[0].max_ms, 4.0, 1e-9);
+  EXPECT_DOUBLE_EQ(s[0].mean_collision_checks, 250.0);
+  EXPECT_DOUBLE_EQ(s[0].mean_path_length_joint, 2.0);  // over solved tasks only
+  EXPECT_EQ(s[0].db_entries, 2u);
+  EXPECT_DOUBLE_EQ(s[1].mean_path_length_joint, 3.0);
+  EXPECT_NEAR(s[1].total_time_s, 0.016, 1e-12);
+}
+
+TEST(BenchResults, WritesTheFourFilesWithTheDocumentedKeys) {
+  const auto dir = std::filesystem::path(AGP_BINARY_DIR) / "test_out" / "bench_results";
+  std::filesystem::remove_all(dir);
+  write_bench_outputs(make_run(), dir.string());
+  for (const char* f : {"summary.json", "tasks.csv", "report.md", "time_per_task.svg"})
+    EXPECT_TRUE(std::filesystem::exists(dir / f)) << f;
+  std::ifstream in(dir / "summary.json");
+  const auto j = nlohmann::json::parse(in);
+  for (const char* k : {"scenario", "seed", "tasks", "time_limit_s", "machine", "git_sha"})
+    EXPECT_TRUE(j.contains(k)) << k;
+  ASSERT_EQ(j["planners"].size(), 2u);
+  for (const char* k : {"planner", "tasks", "solved", "success_rate", "total_time_s", "median_ms",
+                        "p95_ms", "p99_ms", "max_ms", "mean_collision_checks", "mean_nodes",
+                        "mean_path_length_joint", "mean_path_length_ee_m", "db_entries"})
+    EXPECT_TRUE(j["planners"][0].contains(k)) << k;
+  EXPECT_EQ(j["planners"][0]["solved"], 3);
+  std::ifstream csv(dir / "tasks.csv");
+  std::string line;
+  int lines = 0;
+  while (std::getline(csv, line)) ++lines;
+  EXPECT_EQ(lines, 1 + 8);
+}
+
+TEST(BenchResults, UnwritableFolderIsAClearError) {
+  EXPECT_THROW(write_bench_outputs(make_run(), "/proc/agp_cannot_write_here"), std::exception);
+}
+
+}  // namespace
+}  // namespace agp

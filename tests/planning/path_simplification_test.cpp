@@ -1,0 +1,145 @@
+#include "agp/planning/path_simplification.hpp"
+
+#include <gtest/gtest.h>
+
+#include <vector>
+
+#include "agp/planning/path.hpp"
+#include "planning/toy_world.hpp"
+
+namespace agp {
+namespace {
+
+using test::BoxChecker;
+using test::BoxSpace;
+
+// A zig-zag path of n waypoints from (0.1, 0.1) to (0.9, 0.1) around a wall at x in
+// [0.45, 0.55], y < 0.6 (the way over it is y >= 0.6).
+Path zigzag_over_wall(int n, Rng& rng) {
+  Path p(2);
+  p.push_back(std::vector<double>{0.1, 0.1});
+  for (int i = 1; i + 1 < n; ++i) {
+    const double t = static_cast<double>(i) / static_cast<double>(n - 1);
+    const double x = 0.1 + 0.8 * t;
+    // Stay high near the wall, jitter elsewhere.
+    const double y = (x > 0.3 && x < 0.7) ? rng.uniform(0.7, 0.9) : rng.uniform(0.1, 0.9);
+    p.push_back(std::vector<double>{x, y});
+  }
+  p.push_back(std::vector<double>{0.9, 0.1});
+  return p;
+}
+
+std::vector<test::Box> wall() {
+  return {test::Box{{0.45, 0.0}, {0.55, 0.6}}};
+}
+
+TEST(PathSimplification, ShortcutKeepsEndpointsValidityAndShortens) {
+  const BoxSpace space(2, 0.0, 1.0);
+  Rng rng(1);
+  for (int trial = 0; trial < 20; ++trial) {
+    const Path raw = zigzag_over_wall(30, rng);
+    BoxChecker checker(2, wall(), 0.01);
+    ASSERT_TRUE(is_path_valid(space, checker, raw, 0.0025)) << trial;
+    const Path copy = raw;
+    const SimplifyOutcome out =
+        simplify_path(space, checker, raw, SimplifySettings{}, 0.0025, 77 + trial);
+    EXPECT_TRUE(raw == copy);  // the raw path is untouched
+    ASSERT_TRUE(out.valid);
+    EXPECT_TRUE(std::equal(raw.front().begin(), raw.front().end(), out.path.front().begin()));
+    EXPECT_TRUE(std::equal(raw.back().begin(), raw.back().end(), out.path.back().begin()));
+    EXPECT_LT(path_length(space, out.path), path_length(space, raw));
+    EXPECT_LT(out.path.size(), raw.size());
+    BoxChecker oracle(2, wall(), 0.0001);
+    EXPECT_TRUE(is_path_valid(space, oracle, out.path, 0.0001));
+    // Lower bound: over the wall's top corner at (0.5, 0.6).
+    const double best = std::hypot(0.4, 0.5) + std::hypot(0.4, 0.5);
+    EXPECT_GE(path_length(space, out.path), best - 1e-9);
+  }
+}
+
+TEST(PathSimplification, FreeSpaceCollapsesToTheStraightEdge) {
+  const BoxSpace space(2, 0.0, 1.0);
+  Rng rng(2);
+  const Path raw = zigzag_over_wall(20, rng);
+  BoxChecker checker(2, {}, 0.01);
+  const SimplifyOutcome out = simplify_path(space, checker, raw, SimplifySettings{}, 0.0025, 3);
+  ASSERT_TRUE(out.valid);
+  EXPECT_EQ(out.path.size(), 2u);
+}
+
+TEST(PathSimplification, DeterministicPerSeed) {
+  const BoxSpace space(2, 0.0, 1.0);
+  Rng rng(3);
+  const Path raw = zigzag_over_wall(40, rng);
+  SimplifySettings s;
+  s.shortcut_attempts = 5;  // few attempts: the result depends on the draws
+  BoxChecker c1(2, wall(), 0.01), c2(2, wall(), 0.01);
+  const Path a = simplify_path(space, c1, raw, s, 0.0025, 10).path;
+  const Path b = simplify_path(space, c2, raw, s, 0.0025, 10).path;
+  EXPECT_TRUE(a == b);
+  bool some_differ = false;
+  for (std::uint64_t seed = 11; seed < 20 && !some_differ; ++seed)
+    some_differ = !(simplify_path(space, c1, raw, s, 0.0025, seed).path == a);
+  EXPECT_TRUE(some_differ);
+}
+
+TEST(PathSimplification, SmoothingKeepsValidity) {
+  const BoxSpace space(2, 0.0, 1.0);
+  Rng rng(4);
+  SimplifySettings s;
+  s.smooth = true;
+  s.smoothing_iterations = 5;
+  for (int trial = 0; trial < 10; ++trial) {
+    const Path raw = zigzag_over_wall(25, rng);
+    BoxChecker checker(2, wall(), 0.01);
+    const SimplifyOutcome out = simplify_path(space, checker, raw, s, 0.0025, trial);
+    ASSERT_TRUE(out.valid);
+    EXPECT_LE(out.path.size(), s.smoothing_max_waypoints);
+    BoxChecker oracle(2, wall(), 0.0001);
+    EXPECT_TRUE(is_path_valid(space, oracle, out.path, 0.0001));
+    EXPECT_LT(path_length(space, out.path), path_length(space, raw));
+  }
+}
+
+// A coarse checker (resolution 0.05) steps over a wall 0.02 thick: shortcuts it accepts cross
+// the wall, the fine re-validation (0.0125) catches them, and the redo with fine-checked edges
+// returns a path that an exact oracle finds clear of the wall shrunk by 0.0125 / 2.
+TEST(PathSimplification, FineRevalidationCatchesWhatTheCheckerMissed) {
+  const BoxSpace space(2, 0.0, 1.0);
+  const std::vector<test::Box> thin{test::Box{{0.49, 0.0}, {0.51, 0.6}}};
+  Rng rng(5);
+  int fallbacks = 0;
+  for (int trial = 0; trial < 10; ++trial) {
+    const Path raw = zigzag_over_wall(30, rng);
+    BoxChecker checker(2, thin, 0.05);
+    ASSERT_FALSE(test::path_hits_boxes(raw, thin, 0.0));
+    const SimplifyOutcome out =
+        simplify_path(space, checker, raw, SimplifySettings{}, 0.0125, trial);
+    ASSERT_TRUE(out.valid);
+    fallbacks += out.used_fine_fallback ? 1 : 0;
+    EXPECT_FALSE(test::path_hits_boxes(out.path, thin, 0.0125 / 2.0)) << trial;
+  }
+  EXPECT_GT(fallbacks, 0);
+}
+
+TEST(PathSimplification, FirstInvalidEdgeFindsTheEdge) {
+  const BoxSpace space(2, 0.0, 1.0);
+  BoxChecker checker(2, wall(), 0.01);
+  Path p(2);
+  p.push_back(std::vector<double>{0.1, 0.1});
+  p.push_back(std::vector<double>{0.1, 0.8});
+  p.push_back(std::vector<double>{0.9, 0.8});
+  p.push_back(std::vector<double>{0.2, 0.2});  // crosses the wall
+  std::vector<double> scratch(2);
+  EXPECT_EQ(first_invalid_edge(space, checker, p, 0.01, ConfigSpan(scratch)), 2u);
+  Path q(2);
+  q.push_back(std::vector<double>{0.5, 0.3});  // inside the wall
+  EXPECT_EQ(first_invalid_edge(space, checker, q, 0.01, ConfigSpan(scratch)), 0u);
+  Path one(2);
+  one.push_back(std::vector<double>{0.1, 0.1});
+  EXPECT_EQ(first_invalid_edge(space, checker, one, 0.01, ConfigSpan(scratch)), 1u);
+  EXPECT_TRUE(is_path_valid(space, checker, one, 0.01));
+}
+
+}  // namespace
+}  // namespace agp
