@@ -14,7 +14,7 @@
 #include "agp/model/kinematics.hpp"
 #include "agp/planning/rrt_connect.hpp"
 #ifdef AGP_HAVE_OMPL
-#include "agp_ompl/ompl_peers.hpp"
+#include "ompl/agp_ompl/ompl_peers.hpp"
 #endif
 
 namespace agp::cli {
