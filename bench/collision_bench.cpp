@@ -31,8 +31,7 @@ using agp::ConfigView;
 
 struct Scene {
   agp::Scenario scenario;
-  std::unique_ptr<CollisionChecker> checker;     // the scene
-  std::unique_ptr<CollisionChecker> fk_checker;  // empty world, no self-collision: FK + spheres only
+  std::unique_ptr<CollisionChecker> checker;
   int nq = 0;
   std::vector<double> valid, invalid, mixed;  // configurations, nq each
   std::vector<double> edge_a, edge_b;         // edges with valid endpoints
@@ -52,9 +51,6 @@ std::unique_ptr<Scene> make_scene(const std::string& file, int task) {
   agp::Environment env = sc.environment;
   if (task >= 0) env = agp::make_task(sc, sc.default_seed, task).environment;
   s->checker->set_environment(env);
-  agp::CollisionSettings fk = sc.collision;
-  fk.self_collision = false;
-  s->fk_checker = std::make_unique<CollisionChecker>(sc.model, sc.group, fk);
   s->nq = sc.group.nq;
   // 4096 random configurations split by validity; 1024 edges of length <= 1 (space metric)
   // between valid configurations, split by whether the edge is valid.
@@ -118,20 +114,18 @@ void fk_model(benchmark::State& state, Scene& (*scene)()) {
   state.SetItemsProcessed(state.iterations());
 }
 
+// The kernel's single-precision forward kinematics of the sphere model: every body frame and
+// every sphere centre, one configuration at a time or eight per run.
 void fk_spheres(benchmark::State& state, Scene& (*scene)()) {
   Scene& s = scene();
   int i = 0;
-  for (auto _ : state) benchmark::DoNotOptimize(s.fk_checker->is_valid(s.at(s.mixed, i++)));
+  for (auto _ : state) benchmark::DoNotOptimize(s.checker->sphere_kinematics(s.at(s.mixed, i++), false));
   state.SetItemsProcessed(state.iterations());
 }
 
 void fk_spheres_batch(benchmark::State& state, Scene& (*scene)()) {
   Scene& s = scene();
-  std::vector<std::uint8_t> out(static_cast<std::size_t>(s.count(s.mixed)));
-  for (auto _ : state) {
-    s.fk_checker->check_many(s.mixed, out);
-    benchmark::DoNotOptimize(out.data());
-  }
+  for (auto _ : state) benchmark::DoNotOptimize(s.checker->sphere_kinematics(s.mixed, true));
   state.SetItemsProcessed(state.iterations() * s.count(s.mixed));
 }
 

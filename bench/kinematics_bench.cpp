@@ -17,7 +17,8 @@
 namespace agp {
 namespace {
 
-const std::string kHuman = std::string(AGP_SOURCE_DIR) + "/data/human_gazebo/humanSubject01_48dof.urdf";
+const std::string kHuman =
+    std::string(AGP_SOURCE_DIR) + "/data/human_gazebo/humanSubject01_48dof.urdf";
 const std::string kPanda = std::string(AGP_SOURCE_DIR) + "/data/panda/panda_spherized.urdf";
 
 struct Setup {
@@ -61,7 +62,9 @@ const Setup& setup(const std::string& which, bool ball) {
   return ball ? human_ball : human;
 }
 
-ConfigView view(const VecX& v) { return {v.data(), static_cast<std::size_t>(v.size())}; }
+ConfigView view(const VecX& v) {
+  return {v.data(), static_cast<std::size_t>(v.size())};
+}
 
 // Full sweep over every link (the whole body for the human: 51 links, 35 when merged).
 void BM_FkFull(benchmark::State& state, const char* which, bool ball) {
@@ -140,7 +143,8 @@ void BM_Distance(benchmark::State& state, const char* which, bool ball) {
   const ConfigSpace cs(s.model, s.group);
   std::size_t i = 0;
   for (auto _ : state) {
-    const double d = cs.distance(view(s.group_configs[i & 1023]), view(s.group_configs[(i + 1) & 1023]));
+    const double d =
+        cs.distance(view(s.group_configs[i & 1023]), view(s.group_configs[(i + 1) & 1023]));
     ++i;
     benchmark::DoNotOptimize(d);
   }
@@ -152,10 +156,12 @@ void BM_SolveIk(benchmark::State& state, const char* which, bool ball) {
   const ConfigSpace cs(s.model, s.group);
   Data d(s.model);
   std::vector<Iso3> targets;
-  for (const VecX& q : s.group_configs) targets.push_back(end_effector_pose(s.model, s.group, view(q), d));
+  for (const VecX& q : s.group_configs)
+    targets.push_back(end_effector_pose(s.model, s.group, view(q), d));
   Rng rng(4);
   VecX q0(s.group.nq), q(s.group.nq);
-  s.group.from_full(s.model, s.model.neutral(), ConfigSpan(q0.data(), static_cast<std::size_t>(q0.size())));
+  s.group.from_full(s.model, s.model.neutral(),
+                    ConfigSpan(q0.data(), static_cast<std::size_t>(q0.size())));
   std::size_t i = 0;
   int converged = 0, solves = 0;
   for (auto _ : state) {
@@ -168,9 +174,9 @@ void BM_SolveIk(benchmark::State& state, const char* which, bool ball) {
   state.counters["success"] = solves > 0 ? double(converged) / solves : 0.0;
 }
 
-#define AGP_KIN_BENCH(fn)                                                   \
-  BENCHMARK_CAPTURE(fn, human_right_arm, "human", false);                \
-  BENCHMARK_CAPTURE(fn, human_right_arm_ball, "human", true);            \
+#define AGP_KIN_BENCH(fn)                                     \
+  BENCHMARK_CAPTURE(fn, human_right_arm, "human", false);     \
+  BENCHMARK_CAPTURE(fn, human_right_arm_ball, "human", true); \
   BENCHMARK_CAPTURE(fn, panda_arm, "panda", false)
 
 AGP_KIN_BENCH(BM_FkFull);

@@ -180,10 +180,10 @@ struct OmplPlannerPeer::Impl {
   ot::Lightning* lightning = nullptr;
   ot::Thunder* thunder = nullptr;
 
-  og::RRTConnect* make_rrt_connect(std::shared_ptr<og::RRTConnect>& out) const {
-    out = std::make_shared<og::RRTConnect>(setup->getSpaceInformation());
-    if (settings.range > 0.0) out->setRange(settings.range);
-    return out.get();
+  std::shared_ptr<og::RRTConnect> make_rrt_connect() const {
+    auto planner = std::make_shared<og::RRTConnect>(setup->getSpaceInformation());
+    if (settings.range > 0.0) planner->setRange(settings.range);
+    return planner;
   }
 
   OmplPeerResult solve(ConfigView start, ConfigView goal, double time_limit_s);
@@ -269,15 +269,9 @@ OmplPlannerPeer::OmplPlannerPeer(OmplPeer peer, const ConfigSpace& space, Checke
   si->setMotionValidator(
       std::make_shared<OmplMotionValidator>(si, *m.pool, resolution, peer == OmplPeer::kThunder));
 
-  std::shared_ptr<og::RRTConnect> planner;
-  m.make_rrt_connect(planner);
-  m.setup->setPlanner(planner);
-  if (m.experience != nullptr) {
-    // The repair planner of the retrieve-repair step is RRTConnect with the same range.
-    std::shared_ptr<og::RRTConnect> repair;
-    m.make_rrt_connect(repair);
-    m.experience->setRepairPlanner(repair);
-  }
+  m.setup->setPlanner(m.make_rrt_connect());
+  // The repair planner of the retrieve-repair step is RRTConnect with the same range.
+  if (m.experience != nullptr) m.experience->setRepairPlanner(m.make_rrt_connect());
 
   // Set everything up now, outside any timed query. Thunder tries to load its roadmap from
   // its file path at setup: point it at a file that cannot exist (inside a fresh, empty

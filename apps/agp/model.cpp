@@ -5,9 +5,9 @@
 //   agp model --urdf robot.urdf [--srdf robot.srdf] [--ball-joints]
 //             [--group NAME | --chain FIRST LAST] [--json]
 
+#include <algorithm>
 #include <cmath>
 #include <iomanip>
-#include <algorithm>
 #include <iostream>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -39,21 +39,30 @@ struct ModelOptions {
 
 const char* type_name(JointType t) {
   switch (t) {
-    case JointType::kFixed: return "fixed";
-    case JointType::kRevolute: return "revolute";
-    case JointType::kContinuous: return "continuous";
-    case JointType::kPrismatic: return "prismatic";
-    case JointType::kBall: return "ball";
+    case JointType::kFixed:
+      return "fixed";
+    case JointType::kRevolute:
+      return "revolute";
+    case JointType::kContinuous:
+      return "continuous";
+    case JointType::kPrismatic:
+      return "prismatic";
+    case JointType::kBall:
+      return "ball";
   }
   return "?";
 }
 
 const char* geometry_name(GeometryType t) {
   switch (t) {
-    case GeometryType::kBox: return "box";
-    case GeometryType::kSphere: return "sphere";
-    case GeometryType::kCylinder: return "cylinder";
-    case GeometryType::kCapsule: return "capsule";
+    case GeometryType::kBox:
+      return "box";
+    case GeometryType::kSphere:
+      return "sphere";
+    case GeometryType::kCylinder:
+      return "cylinder";
+    case GeometryType::kCapsule:
+      return "capsule";
   }
   return "?";
 }
@@ -63,7 +72,9 @@ nlohmann::json number(double x) {
   return x > 0 ? "inf" : "-inf";  // JSON has no infinity
 }
 
-nlohmann::json vec(const Vec3& v) { return {v.x(), v.y(), v.z()}; }
+nlohmann::json vec(const Vec3& v) {
+  return {v.x(), v.y(), v.z()};
+}
 
 nlohmann::json joint_json(const Joint& j, const Model& m) {
   nlohmann::json o;
@@ -97,8 +108,10 @@ std::string limits_text(const Joint& j) {
   std::ostringstream s;
   s << std::fixed << std::setprecision(4);
   switch (j.type) {
-    case JointType::kFixed: return "";
-    case JointType::kContinuous: return "(-inf, inf)";
+    case JointType::kFixed:
+      return "";
+    case JointType::kContinuous:
+      return "(-inf, inf)";
     case JointType::kBall:
       s << "twist [" << j.ball.twist_lower << ", " << j.ball.twist_upper << "] swing1 ["
         << j.ball.swing1_lower << ", " << j.ball.swing1_upper << "] swing2 [" << j.ball.swing2_lower
@@ -127,10 +140,11 @@ int run_model(const ModelOptions& o) {
     } else {
       bool humanoid = false;
       for (const auto& c : humanoid_groups()) humanoid = humanoid || c.name == o.group;
-      AGP_DEMAND(humanoid, "group '" << o.group << "' is neither in "
-                                     << (srdf ? "'" + o.srdf + "'" : std::string("an SRDF (none given)"))
-                                     << " nor a humanoid group (right_arm, right_arm_torso, left_arm, "
-                                        "left_arm_torso)");
+      AGP_DEMAND(humanoid, "group '"
+                               << o.group << "' is neither in "
+                               << (srdf ? "'" + o.srdf + "'" : std::string("an SRDF (none given)"))
+                               << " nor a humanoid group (right_arm, right_arm_torso, left_arm, "
+                                  "left_arm_torso)");
       group = make_humanoid_group(m, o.group);
     }
   }
@@ -145,8 +159,10 @@ int run_model(const ModelOptions& o) {
   if (group) {
     Data d(m);
     VecX q(group->nq);
-    group->from_full(m, group->fixed_posture, ConfigSpan(q.data(), static_cast<std::size_t>(q.size())));
-    X_WT = end_effector_pose(m, *group, ConfigView(q.data(), static_cast<std::size_t>(q.size())), d);
+    group->from_full(m, group->fixed_posture,
+                     ConfigSpan(q.data(), static_cast<std::size_t>(q.size())));
+    X_WT =
+        end_effector_pose(m, *group, ConfigView(q.data(), static_cast<std::size_t>(q.size())), d);
   }
 
   if (o.json) {
@@ -176,7 +192,8 @@ int run_model(const ModelOptions& o) {
       nlohmann::json s;
       for (const auto& g : srdf->groups) s["groups"][g.name] = g.joints;
       nlohmann::json states = nlohmann::json::array();
-      for (const auto& st : srdf->group_states) states.push_back({{"group", st.group}, {"name", st.name}});
+      for (const auto& st : srdf->group_states)
+        states.push_back({{"group", st.group}, {"name", st.name}});
       s["group_states"] = states;
       s["disabled_collisions"] = srdf->disabled_collisions.size();
       out["srdf"] = s;
@@ -189,7 +206,8 @@ int run_model(const ModelOptions& o) {
       g["joints"] = names;
       g["nq"] = group->nq;
       g["nv"] = group->nv;
-      g["end_effector"] = group->end_effector.link >= 0 ? m.link(group->end_effector.link).name : "";
+      g["end_effector"] =
+          group->end_effector.link >= 0 ? m.link(group->end_effector.link).name : "";
       g["end_effector_position_at_held_posture"] = vec(X_WT.translation());
       g["moving_links"] = moving_links(m, *group).size();
       out["group"] = g;
@@ -198,27 +216,32 @@ int run_model(const ModelOptions& o) {
     return 0;
   }
 
-  std::cout << "model '" << m.name() << "' from " << m.source() << (o.ball_joints ? " (3-DoF joints merged into ball joints)" : "") << "\n";
-  std::cout << "  " << m.num_links() << " links (root '" << m.link(0).name << "'), " << m.num_links() - 1
-            << " joints: " << counts[1] << " revolute, " << counts[2] << " continuous, " << counts[3]
-            << " prismatic, " << counts[4] << " ball, " << counts[0] << " fixed\n";
+  std::cout << "model '" << m.name() << "' from " << m.source()
+            << (o.ball_joints ? " (3-DoF joints merged into ball joints)" : "") << "\n";
+  std::cout << "  " << m.num_links() << " links (root '" << m.link(0).name << "'), "
+            << m.num_links() - 1 << " joints: " << counts[1] << " revolute, " << counts[2]
+            << " continuous, " << counts[3] << " prismatic, " << counts[4] << " ball, " << counts[0]
+            << " fixed\n";
   std::cout << "  configuration: nq = " << m.nq() << ", nv = " << m.nv() << "\n";
-  std::cout << "  collision geometry: " << geometry_counts[0] << " boxes, " << geometry_counts[1]
-            << " spheres, " << geometry_counts[2] << " cylinders, " << geometry_counts[3] << " capsules\n";
+  std::cout << "  collision geometry: boxes " << geometry_counts[0] << ", spheres "
+            << geometry_counts[1] << ", cylinders " << geometry_counts[2] << ", capsules "
+            << geometry_counts[3] << "\n";
   std::cout << "  joints:\n";
   std::size_t width = 4;
   for (int k = 1; k < m.num_links(); ++k) width = std::max(width, m.joint(k).name.size());
   for (int k = 1; k < m.num_links(); ++k) {
     const Joint& j = m.joint(k);
-    std::cout << "    " << std::left << std::setw(static_cast<int>(width)) << j.name << "  " << std::setw(10)
-              << type_name(j.type) << " " << m.link(j.parent_link).name << " -> " << m.link(k).name;
+    std::cout << "    " << std::left << std::setw(static_cast<int>(width)) << j.name << "  "
+              << std::setw(10) << type_name(j.type) << " " << m.link(j.parent_link).name << " -> "
+              << m.link(k).name;
     const std::string lim = limits_text(j);
     if (!lim.empty()) std::cout << "  " << lim;
     std::cout << "\n";
   }
   if (srdf) {
-    std::cout << "  SRDF " << o.srdf << ": " << srdf->groups.size() << " groups, " << srdf->group_states.size()
-              << " group states, " << srdf->disabled_collisions.size() << " disabled collision pairs\n";
+    std::cout << "  SRDF " << o.srdf << ": " << srdf->groups.size() << " groups, "
+              << srdf->group_states.size() << " group states, " << srdf->disabled_collisions.size()
+              << " disabled collision pairs\n";
     for (const auto& g : srdf->groups) {
       std::cout << "    group '" << g.name << "':";
       for (const auto& n : g.joints) std::cout << " " << n;
@@ -226,14 +249,15 @@ int run_model(const ModelOptions& o) {
     }
   }
   if (group) {
-    std::cout << "  group '" << group->name << "': " << group->joints.size() << " joints, nq = " << group->nq
-              << ", nv = " << group->nv << ", " << moving_links(m, *group).size() << " moving links\n";
+    std::cout << "  group '" << group->name << "': " << group->joints.size()
+              << " joints, nq = " << group->nq << ", nv = " << group->nv << ", "
+              << moving_links(m, *group).size() << " moving links\n";
     for (const int k : group->joints)
       std::cout << "    " << m.joint(k).name << " (" << type_name(m.joint(k).type) << ")\n";
     if (group->end_effector.link >= 0) {
       const Vec3 p = X_WT.translation();
-      std::cout << "  end effector '" << m.link(group->end_effector.link).name << "' at (" << p.x() << ", "
-                << p.y() << ", " << p.z() << ") in the held posture\n";
+      std::cout << "  end effector '" << m.link(group->end_effector.link).name << "' at (" << p.x()
+                << ", " << p.y() << ", " << p.z() << ") in the held posture\n";
     }
   }
   return 0;
@@ -243,13 +267,17 @@ int run_model(const ModelOptions& o) {
 
 void add_model_command(CLI::App& app, Runner& run) {
   auto opts = std::make_shared<ModelOptions>();
-  auto* sub = app.add_subcommand("model", "Summarise a robot model: links, joints, limits, DoF, a group");
+  auto* sub =
+      app.add_subcommand("model", "Summarise a robot model: links, joints, limits, DoF, a group");
   sub->add_option("--urdf", opts->urdf, "URDF file")->required()->check(CLI::ExistingFile);
-  sub->add_option("--srdf", opts->srdf, "SRDF file (groups, states, disabled pairs)")->check(CLI::ExistingFile);
+  sub->add_option("--srdf", opts->srdf, "SRDF file (groups, states, disabled pairs)")
+      ->check(CLI::ExistingFile);
   sub->add_flag("--ball-joints", opts->ball_joints,
                 "Merge 3-DoF joints (three revolute joints on massless links) into ball joints");
-  auto* group = sub->add_option("--group", opts->group, "Planning group: SRDF group or humanoid group name");
-  auto* chain = sub->add_option("--chain", opts->chain, "Planning group as the chain FIRST LAST (joint names)")
+  auto* group =
+      sub->add_option("--group", opts->group, "Planning group: SRDF group or humanoid group name");
+  auto* chain = sub->add_option("--chain", opts->chain,
+                                "Planning group as the chain FIRST LAST (joint names)")
                     ->expected(2);
   group->excludes(chain);
   sub->add_flag("--json", opts->json, "Print JSON instead of text");

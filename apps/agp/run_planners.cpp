@@ -39,7 +39,8 @@ class RrtConnectPlanner final : public QueryPlanner {
     QueryOutcome out;
     settings_.seed = seed;
     const auto t0 = Clock::now();
-    PlannerResult r = rrt_connect(checker_.space(), checker_, task.start, task.goal, settings_, ws_);
+    PlannerResult r = rrt_connect(checker_.space(), checker_, as_config(task.start), as_config(task.goal),
+                                   settings_, ws_);
     out.time_s = seconds_since(t0);
     out.status = r.status;
     out.message = r.message;
@@ -81,7 +82,8 @@ class AgpQueryPlanner final : public QueryPlanner {
   QueryOutcome solve(const Task& task, std::uint64_t seed) override {
     QueryOutcome out;
     const auto t0 = Clock::now();
-    AgpResult r = planner_->plan(checker_, task.environment, task.start, task.goal, seed);
+    AgpResult r = planner_->plan(checker_, task.environment, as_config(task.start),
+                                 as_config(task.goal), seed);
     out.time_s = seconds_since(t0);
     out.status = r.plan.status;
     out.message = r.plan.message;
@@ -118,7 +120,7 @@ class OmplQueryPlanner final : public QueryPlanner {
   const std::string& name() const override { return name_; }
   QueryOutcome solve(const Task& task, std::uint64_t /*seed: OMPL's is process-global*/) override {
     QueryOutcome out;
-    OmplPeerResult r = peer_->solve(task.start, task.goal);
+    OmplPeerResult r = peer_->solve(as_config(task.start), as_config(task.goal));
     out.time_s = r.time_s;
     out.status = r.status;
     out.message = r.message;

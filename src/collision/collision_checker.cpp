@@ -665,6 +665,7 @@ void CollisionChecker::set_attached(std::optional<AttachedObject> object) {
       if (has_obj && !obj_moving && !obj_touches(lp.link))
         add_to_set(set, st.attached->geometry, s.X_KL[static_cast<std::size_t>(obj_link)]);
     }
+    set.finish();
   }
 
   // Constant contacts of the static body with the world.
@@ -891,6 +892,36 @@ void CollisionChecker::check_many(std::span<const double> configs, std::span<std
     hit_bits |= bad;
     for (int l = 0; l < count; ++l) valid[start + static_cast<std::size_t>(l)] = ((hit_bits >> l) & 1u) != 0 ? 0 : 1;
   }
+}
+
+double CollisionChecker::sphere_kinematics(std::span<const double> configs, bool batch) {
+  const Shared& s = *shared_;
+  State& st = *state_;
+  AGP_DEMAND(s.nq > 0 && configs.size() % static_cast<std::size_t>(s.nq) == 0,
+             "sphere_kinematics: " << configs.size() << " values is not a multiple of nq = " << s.nq);
+  const std::size_t count_total = configs.size() / static_cast<std::size_t>(s.nq);
+  const KernelInput in = make_input(s, st);
+  const int last = st.spheres.size() - 1;
+  double sum = 0.0;
+  if (last < 0) return sum;
+  if (!batch) {
+    for (std::size_t i = 0; i < count_total; ++i) {
+      const double* q = configs.data() + i * static_cast<std::size_t>(s.nq);
+      for (int c = 0; c < s.nq; ++c) st.ws1.q[static_cast<std::size_t>(c)] = coordinate(s, c, q[c]);
+      collision_detail::sphere_kinematics(in, st.ws1);
+      sum += static_cast<double>(st.ws1.wx[static_cast<std::size_t>(last)]);
+    }
+    return sum;
+  }
+  for (std::size_t start = 0; start < count_total; start += kLanes) {
+    const int count = static_cast<int>(std::min<std::size_t>(kLanes, count_total - start));
+    for (int l = 0; l < count; ++l)
+      put_lane(s, st.lanes, l, configs.data() + (start + static_cast<std::size_t>(l)) * static_cast<std::size_t>(s.nq));
+    load_lanes(s, st.lanes, st.ws8, count);
+    collision_detail::sphere_kinematics(in, st.ws8);
+    sum += static_cast<double>(collision_detail::lane(st.ws8.wx[static_cast<std::size_t>(last)], 0));
+  }
+  return sum;
 }
 
 // ---------------------------------------------------------------------------- reference path

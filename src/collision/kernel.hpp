@@ -15,6 +15,7 @@
 //    obstacles that link may touch (within its reach) and the exact primitives of the static
 //    links it is checked against.
 
+#include <algorithm>
 #include <cstdint>
 #include <vector>
 
@@ -60,26 +61,48 @@ struct SphereArrays {
   }
 };
 
-struct ObstacleSet {
-  // spheres: centre, radius
-  std::vector<float> sp_x, sp_y, sp_z, sp_r;
-  // boxes: centre, the three box axes (rows of R^T), half extents
-  std::vector<float> bx_x, bx_y, bx_z;
-  std::vector<float> bx_a[9];
-  std::vector<float> bx_hx, bx_hy, bx_hz;
-  // cylinders and capsules: centre, unit axis, half length, radius
-  std::vector<float> cy_x, cy_y, cy_z, cy_ux, cy_uy, cy_uz, cy_h, cy_r;
-  std::vector<float> ca_x, ca_y, ca_z, ca_ux, ca_uy, ca_uz, ca_h, ca_r;
+// Obstacles of one type are stored contiguously, one small record each (one base pointer, the
+// fields of a record on one or two cache lines; the kernel broadcasts them to the lanes).
+struct SphereObstacle {
+  float x, y, z, r;
+};
+struct BoxObstacle {
+  float c[3];  // centre
+  float a[9];  // rows: the box axes in K (R^T), so a * (p - c) is p in box coordinates
+  float h[3];  // half extents
+  float bound;  // bounding radius
+};
+struct AxisObstacle {  // cylinder or capsule
+  float c[3];  // centre
+  float u[3];  // unit axis
+  float h;     // half length (capsule: of the segment)
+  float r;     // radius
+  float bound;  // bounding radius
+  float pad[3];
+};
 
-  int num_spheres() const { return static_cast<int>(sp_x.size()); }
-  int num_boxes() const { return static_cast<int>(bx_x.size()); }
-  int num_cylinders() const { return static_cast<int>(cy_x.size()); }
-  int num_capsules() const { return static_cast<int>(ca_x.size()); }
+struct ObstacleSet {
+  std::vector<SphereObstacle> spheres;
+  std::vector<BoxObstacle> boxes;
+  std::vector<AxisObstacle> cylinders, capsules;
+  // The first small_* records of each type are small (bounding radius <= kSmallObstacle): the
+  // kernel tests a link's bounding sphere against their bounding sphere first, which is cheaper
+  // than the exact test and rejects most of them (books, cans); large ones (shelf boards, walls)
+  // would pass it anyway.
+  int small_boxes = 0, small_cylinders = 0, small_capsules = 0;
+  static constexpr double kSmallObstacle = 0.25;
+
+  int num_spheres() const { return static_cast<int>(spheres.size()); }
+  int num_boxes() const { return static_cast<int>(boxes.size()); }
+  int num_cylinders() const { return static_cast<int>(cylinders.size()); }
+  int num_capsules() const { return static_cast<int>(capsules.size()); }
   int size() const { return num_spheres() + num_boxes() + num_cylinders() + num_capsules(); }
 
   void clear();
   // Adds primitive g whose own frame is posed at X_KG in K.
   void add(const Geometry& g, const Iso3& X_KG);
+  // Puts the small records of each type first; call once after the adds.
+  void finish();
 };
 
 // Everything the kernel reads, as flat views.
@@ -104,7 +127,9 @@ struct Workspace {
   std::vector<V> wx, wy, wz;  // world (K) sphere centres
   std::vector<V> bx, by, bz;  // world (K) link bounding sphere centres
   std::vector<V> q;           // configuration coordinates
+  std::vector<char> ready;    // per link: sphere centres computed in this run
   void resize(int bodies, int spheres, int links, int nq) {
+    ready.resize(static_cast<std::size_t>(links));
     frames.resize(static_cast<std::size_t>(12 * bodies));
     wx.resize(static_cast<std::size_t>(spheres));
     wy.resize(static_cast<std::size_t>(spheres));
@@ -142,41 +167,36 @@ inline auto sphere_sphere_v(const V& px, const V& py, const V& pz, float r, cons
 }
 
 template <class V>
-inline auto sphere_box(const V& px, const V& py, const V& pz, float r, const ObstacleSet& s, int i) {
-  const V dx = px - s.bx_x[i], dy = py - s.bx_y[i], dz = pz - s.bx_z[i];
-  const V lx = dx * s.bx_a[0][i] + dy * s.bx_a[1][i] + dz * s.bx_a[2][i];
-  const V ly = dx * s.bx_a[3][i] + dy * s.bx_a[4][i] + dz * s.bx_a[5][i];
-  const V lz = dx * s.bx_a[6][i] + dy * s.bx_a[7][i] + dz * s.bx_a[8][i];
+inline auto sphere_box(const V& px, const V& py, const V& pz, float r, const BoxObstacle& b) {
+  const V dx = px - b.c[0], dy = py - b.c[1], dz = pz - b.c[2];
+  const V lx = dx * b.a[0] + dy * b.a[1] + dz * b.a[2];
+  const V ly = dx * b.a[3] + dy * b.a[4] + dz * b.a[5];
+  const V lz = dx * b.a[6] + dy * b.a[7] + dz * b.a[8];
   const V zero = Lanes<V>::splat(0.0f);
-  const V ex = vmax(vabs(lx) - s.bx_hx[i], zero);
-  const V ey = vmax(vabs(ly) - s.bx_hy[i], zero);
-  const V ez = vmax(vabs(lz) - s.bx_hz[i], zero);
+  const V ex = vmax(vabs(lx) - b.h[0], zero);
+  const V ey = vmax(vabs(ly) - b.h[1], zero);
+  const V ez = vmax(vabs(lz) - b.h[2], zero);
   return ex * ex + ey * ey + ez * ez <= Lanes<V>::splat(r * r);
 }
 
 template <class V>
-inline auto sphere_cylinder(const V& px, const V& py, const V& pz, float r, const ObstacleSet& s,
-                            int i) {
-  const V dx = px - s.cy_x[i], dy = py - s.cy_y[i], dz = pz - s.cy_z[i];
-  const float ux = s.cy_ux[i], uy = s.cy_uy[i], uz = s.cy_uz[i];
-  const V t = dx * ux + dy * uy + dz * uz;
+inline auto sphere_cylinder(const V& px, const V& py, const V& pz, float r, const AxisObstacle& o) {
+  const V dx = px - o.c[0], dy = py - o.c[1], dz = pz - o.c[2];
+  const V t = dx * o.u[0] + dy * o.u[1] + dz * o.u[2];
   // Radial vector formed explicitly: |d|^2 - t^2 would cancel catastrophically near the axis.
-  const V wx = dx - t * ux, wy = dy - t * uy, wz = dz - t * uz;
+  const V wx = dx - t * o.u[0], wy = dy - t * o.u[1], wz = dz - t * o.u[2];
   const V zero = Lanes<V>::splat(0.0f);
-  const V da = vmax(vabs(t) - s.cy_h[i], zero);
-  const V dr = vmax(vsqrt(wx * wx + wy * wy + wz * wz) - s.cy_r[i], zero);
+  const V da = vmax(vabs(t) - o.h, zero);
+  const V dr = vmax(vsqrt(wx * wx + wy * wy + wz * wz) - o.r, zero);
   return da * da + dr * dr <= Lanes<V>::splat(r * r);
 }
 
 template <class V>
-inline auto sphere_capsule(const V& px, const V& py, const V& pz, float r, const ObstacleSet& s,
-                           int i) {
-  const V dx = px - s.ca_x[i], dy = py - s.ca_y[i], dz = pz - s.ca_z[i];
-  const float ux = s.ca_ux[i], uy = s.ca_uy[i], uz = s.ca_uz[i];
-  const float h = s.ca_h[i];
-  const V t = vmin(vmax(dx * ux + dy * uy + dz * uz, Lanes<V>::splat(-h)), Lanes<V>::splat(h));
-  const V wx = dx - t * ux, wy = dy - t * uy, wz = dz - t * uz;
-  const float rr = r + s.ca_r[i];
+inline auto sphere_capsule(const V& px, const V& py, const V& pz, float r, const AxisObstacle& o) {
+  const V dx = px - o.c[0], dy = py - o.c[1], dz = pz - o.c[2];
+  const V t = vmin(vmax(dx * o.u[0] + dy * o.u[1] + dz * o.u[2], Lanes<V>::splat(-o.h)), Lanes<V>::splat(o.h));
+  const V wx = dx - t * o.u[0], wy = dy - t * o.u[1], wz = dz - t * o.u[2];
+  const float rr = r + o.r;
   return wx * wx + wy * wy + wz * wz <= Lanes<V>::splat(rr * rr);
 }
 
@@ -249,6 +269,22 @@ inline void body_frame(const KernelInput& in, Workspace<V>& ws, int bi) {
   }
 }
 
+// Every body frame and sphere centre (no test), for the FK benchmarks.
+template <class V>
+inline void sphere_kinematics(const KernelInput& in, Workspace<V>& ws) {
+  for (int b = 0; b < in.num_bodies; ++b) body_frame(in, ws, b);
+  for (int li = 0; li < in.num_links; ++li) {
+    const LinkProgram& lp = in.links[li];
+    const V* F = &ws.frames[static_cast<std::size_t>(12 * lp.body)];
+    for (int s = lp.s0; s < lp.s1; ++s) {
+      const float cx = in.sx[s], cy = in.sy[s], cz = in.sz[s];
+      ws.wx[s] = F[0] * cx + F[1] * cy + F[2] * cz + F[9];
+      ws.wy[s] = F[3] * cx + F[4] * cy + F[5] * cz + F[10];
+      ws.wz[s] = F[6] * cx + F[7] * cy + F[8] * cz + F[11];
+    }
+  }
+}
+
 // ------------------------------------------------------------------ the kernel
 // Returns the lanes in collision among `active`. kAnyExit: return as soon as one active lane
 // collides (edge checks); otherwise as soon as every active lane does (per-lane answers).
@@ -265,18 +301,26 @@ typename Lanes<V>::Mask run_kernel(const KernelInput& in, Workspace<V>& ws,
       return !any(mask_andnot(active, hit));
     }
   };
-  int next_body = 0;
-  for (int li = 0; li < in.num_links; ++li) {
+  // Sphere centres are computed only for links whose bounding sphere passed a broad-phase test
+  // (most links of a free configuration never need them).
+  std::fill(ws.ready.begin(), ws.ready.end(), 0);
+  auto spheres_of = [&](int li) {
+    if (ws.ready[static_cast<std::size_t>(li)]) return;
+    ws.ready[static_cast<std::size_t>(li)] = 1;
     const LinkProgram& lp = in.links[li];
-    for (; next_body <= lp.body; ++next_body) body_frame(in, ws, next_body);
     const V* F = &ws.frames[static_cast<std::size_t>(12 * lp.body)];
-    // Sphere centres and bounding sphere of this link in K.
     for (int s = lp.s0; s < lp.s1; ++s) {
       const float cx = in.sx[s], cy = in.sy[s], cz = in.sz[s];
       ws.wx[s] = F[0] * cx + F[1] * cy + F[2] * cz + F[9];
       ws.wy[s] = F[3] * cx + F[4] * cy + F[5] * cz + F[10];
       ws.wz[s] = F[6] * cx + F[7] * cy + F[8] * cz + F[11];
     }
+  };
+  int next_body = 0;
+  for (int li = 0; li < in.num_links; ++li) {
+    const LinkProgram& lp = in.links[li];
+    for (; next_body <= lp.body; ++next_body) body_frame(in, ws, next_body);
+    const V* F = &ws.frames[static_cast<std::size_t>(12 * lp.body)];
     const V bx = F[0] * lp.bs[0] + F[1] * lp.bs[1] + F[2] * lp.bs[2] + F[9];
     const V by = F[3] * lp.bs[0] + F[4] * lp.bs[1] + F[5] * lp.bs[2] + F[10];
     const V bz = F[6] * lp.bs[0] + F[7] * lp.bs[1] + F[8] * lp.bs[2] + F[11];
@@ -287,15 +331,22 @@ typename Lanes<V>::Mask run_kernel(const KernelInput& in, Workspace<V>& ws,
     const bool single = lp.s1 - lp.s0 == 1;  // the bounding sphere is the sphere itself
     const ObstacleSet& set = in.sets[li];
 
-    // One obstacle: broad phase on the bounding sphere, then the link's spheres on the lanes
-    // still undecided.
-    auto narrow = [&](auto&& test) {
+    // One obstacle: broad phase on the bounding sphere (for a small obstacle, against its
+    // bounding sphere first), then the link's spheres on the lanes still undecided.
+    auto narrow = [&](auto&& test, bool precheck, const float* c, float bound) {
+      M m = mask_andnot(active, hit);
+      if (precheck) {
+        ++counts.link_tests;
+        m = mask_and(m, sphere_sphere(bx, by, bz, br, c[0], c[1], c[2], bound));
+        if (!any(m)) return false;
+      }
       ++counts.link_tests;
-      M m = mask_andnot(mask_and(test(bx, by, bz, br), active), hit);
+      m = mask_and(m, test(bx, by, bz, br));
       if (!any(m)) return false;
       if (single) {
         hit = mask_or(hit, m);
       } else {
+        spheres_of(li);
         M h = L::none_mask();
         for (int s = lp.s0; s < lp.s1; ++s) {
           ++counts.sphere_tests;
@@ -305,26 +356,27 @@ typename Lanes<V>::Mask run_kernel(const KernelInput& in, Workspace<V>& ws,
       }
       return done();
     };
-    for (int i = 0; i < set.num_spheres(); ++i) {
-      if (narrow([&](const V& x, const V& y, const V& z, float r) {
-            return sphere_sphere(x, y, z, r, set.sp_x[i], set.sp_y[i], set.sp_z[i], set.sp_r[i]);
-          }))
+    for (const SphereObstacle& o : set.spheres) {
+      if (narrow([&](const V& x, const V& y, const V& z, float r) { return sphere_sphere(x, y, z, r, o.x, o.y, o.z, o.r); },
+                 false, nullptr, 0.0f))
         return hit;
     }
     for (int i = 0; i < set.num_boxes(); ++i) {
-      if (narrow([&](const V& x, const V& y, const V& z, float r) { return sphere_box(x, y, z, r, set, i); }))
+      const BoxObstacle& o = set.boxes[static_cast<std::size_t>(i)];
+      if (narrow([&](const V& x, const V& y, const V& z, float r) { return sphere_box(x, y, z, r, o); },
+                 i < set.small_boxes, o.c, o.bound))
         return hit;
     }
     for (int i = 0; i < set.num_cylinders(); ++i) {
-      if (narrow([&](const V& x, const V& y, const V& z, float r) {
-            return sphere_cylinder(x, y, z, r, set, i);
-          }))
+      const AxisObstacle& o = set.cylinders[static_cast<std::size_t>(i)];
+      if (narrow([&](const V& x, const V& y, const V& z, float r) { return sphere_cylinder(x, y, z, r, o); },
+                 i < set.small_cylinders, o.c, o.bound))
         return hit;
     }
     for (int i = 0; i < set.num_capsules(); ++i) {
-      if (narrow([&](const V& x, const V& y, const V& z, float r) {
-            return sphere_capsule(x, y, z, r, set, i);
-          }))
+      const AxisObstacle& o = set.capsules[static_cast<std::size_t>(i)];
+      if (narrow([&](const V& x, const V& y, const V& z, float r) { return sphere_capsule(x, y, z, r, o); },
+                 i < set.small_capsules, o.c, o.bound))
         return hit;
     }
 
@@ -337,13 +389,21 @@ typename Lanes<V>::Mask run_kernel(const KernelInput& in, Workspace<V>& ws,
           mask_and(sphere_sphere_v(bx, by, bz, br, ws.bx[lo], ws.by[lo], ws.bz[lo], other.bs[3]), active),
           hit);
       if (!any(m)) continue;
+      spheres_of(li);
+      spheres_of(lo);
+      // Each sphere against the other link's bounding sphere first, then its spheres.
       M h = L::none_mask();
       for (int s = lp.s0; s < lp.s1; ++s) {
+        ++counts.link_tests;
+        const M ms = mask_and(
+            sphere_sphere_v(ws.wx[s], ws.wy[s], ws.wz[s], in.sr[s], ws.bx[lo], ws.by[lo], ws.bz[lo], other.bs[3]), m);
+        if (!any(ms)) continue;
+        M hs = L::none_mask();
         for (int t = other.s0; t < other.s1; ++t) {
           ++counts.sphere_tests;
-          h = mask_or(h, sphere_sphere_v(ws.wx[s], ws.wy[s], ws.wz[s], in.sr[s], ws.wx[t], ws.wy[t],
-                                         ws.wz[t], in.sr[t]));
+          hs = mask_or(hs, sphere_sphere_v(ws.wx[s], ws.wy[s], ws.wz[s], in.sr[s], ws.wx[t], ws.wy[t], ws.wz[t], in.sr[t]));
         }
+        h = mask_or(h, mask_and(hs, ms));
       }
       hit = mask_or(hit, mask_and(h, m));
       if (done()) return hit;

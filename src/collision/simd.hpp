@@ -34,12 +34,15 @@ namespace agp::collision_detail {
 
 constexpr int kLanes = 8;
 
+// Plain vector types, not __m128/__m256: those carry may_alias, which would make every vector
+// store a possible write to any float and force the compiler to reload the kernel's tables.
+// They convert implicitly to the intrinsics' types.
 #if defined(__AVX__)
-using NativeF = __m256;  // float vector_size(32), usable with operators (GCC/Clang)
+using NativeF = float __attribute__((vector_size(32)));
 using NativeI = std::int32_t __attribute__((vector_size(32)));
 constexpr int kParts = 1;
 #elif defined(__SSE2__)
-using NativeF = __m128;
+using NativeF = float __attribute__((vector_size(16)));
 using NativeI = std::int32_t __attribute__((vector_size(16)));
 constexpr int kParts = 2;
 #else

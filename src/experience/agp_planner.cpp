@@ -19,13 +19,20 @@ void AgpSettings::validate() const {
 
 std::string_view to_string(InsertDecision d) {
   switch (d) {
-    case InsertDecision::kInsertedScratch: return "inserted_scratch";
-    case InsertDecision::kInsertedNovel: return "inserted_novel";
-    case InsertDecision::kSkippedUnsolved: return "skipped_unsolved";
-    case InsertDecision::kSkippedSimilar: return "skipped_similar";
-    case InsertDecision::kSkippedFull: return "skipped_full";
-    case InsertDecision::kSkippedReadOnly: return "skipped_read_only";
-    case InsertDecision::kFailed: return "failed";
+    case InsertDecision::kInsertedScratch:
+      return "inserted_scratch";
+    case InsertDecision::kInsertedNovel:
+      return "inserted_novel";
+    case InsertDecision::kSkippedUnsolved:
+      return "skipped_unsolved";
+    case InsertDecision::kSkippedSimilar:
+      return "skipped_similar";
+    case InsertDecision::kSkippedFull:
+      return "skipped_full";
+    case InsertDecision::kSkippedReadOnly:
+      return "skipped_read_only";
+    case InsertDecision::kFailed:
+      return "failed";
   }
   return "unknown";
 }
@@ -56,13 +63,11 @@ AgpPlanner::AgpPlanner(const Model& model, const Group& group, TaskDatabase& dat
   settings_.validate();
   const ModelSignature s = model_signature(model, group);
   AGP_DEMAND(s == database.signature(),
-             "AGP planner: task database '" << database.path() << "' is for model '"
-                                            << database.signature().model_name << "', group '"
-                                            << database.signature().group_name << "' (signature "
-                                            << database.signature().hash_hex()
-                                            << "), the planner for model '" << s.model_name
-                                            << "', group '" << s.group_name << "' (signature "
-                                            << s.hash_hex() << ")");
+             "AGP planner: task database '"
+                 << database.path() << "' is for model '" << database.signature().model_name
+                 << "', group '" << database.signature().group_name << "' (signature "
+                 << database.signature().hash_hex() << "), the planner for model '" << s.model_name
+                 << "', group '" << s.group_name << "' (signature " << s.hash_hex() << ")");
 }
 
 bool AgpPlanner::query_usable(ConfigView start, ConfigView goal) const {

@@ -10,8 +10,10 @@ namespace agp {
 
 std::string_view to_string(ObstacleFrame frame) {
   switch (frame) {
-    case ObstacleFrame::kToolPosition: return "tool_position";
-    case ObstacleFrame::kToolPose: return "tool_pose";
+    case ObstacleFrame::kToolPosition:
+      return "tool_position";
+    case ObstacleFrame::kToolPose:
+      return "tool_pose";
   }
   return "unknown";
 }
@@ -24,8 +26,10 @@ ObstacleFrame obstacle_frame_from_string(std::string_view text) {
 
 std::string_view to_string(TaskSource source) {
   switch (source) {
-    case TaskSource::kScratch: return "scratch";
-    case TaskSource::kGuided: return "guided";
+    case TaskSource::kScratch:
+      return "scratch";
+    case TaskSource::kGuided:
+      return "guided";
   }
   return "unknown";
 }
@@ -67,12 +71,10 @@ void validate_obstacles(const std::vector<LocalObstacle>& list, const char* fram
 }  // namespace
 
 void TaskRecord::validate(int expected_nq, const std::string& what) const {
-  AGP_DEMAND(c_init.size() == expected_nq,
-             what << ": c_init has " << c_init.size() << " values, the group has nq = "
-                  << expected_nq);
-  AGP_DEMAND(c_goal.size() == expected_nq,
-             what << ": c_goal has " << c_goal.size() << " values, the group has nq = "
-                  << expected_nq);
+  AGP_DEMAND(c_init.size() == expected_nq, what << ": c_init has " << c_init.size()
+                                                << " values, the group has nq = " << expected_nq);
+  AGP_DEMAND(c_goal.size() == expected_nq, what << ": c_goal has " << c_goal.size()
+                                                << " values, the group has nq = " << expected_nq);
   AGP_DEMAND(all_finite(c_init.data(), static_cast<std::size_t>(c_init.size())),
              what << ": c_init is not finite");
   AGP_DEMAND(all_finite(c_goal.data(), static_cast<std::size_t>(c_goal.size())),

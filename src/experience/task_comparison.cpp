@@ -24,10 +24,14 @@ void TaskComparisonSettings::validate() const {
 
 double bounding_radius(const Geometry& g) {
   switch (g.type) {
-    case GeometryType::kBox: return 0.5 * g.size.norm();
-    case GeometryType::kSphere: return g.radius;
-    case GeometryType::kCylinder: return std::hypot(g.radius, 0.5 * g.length);
-    case GeometryType::kCapsule: return g.radius + 0.5 * g.length;
+    case GeometryType::kBox:
+      return 0.5 * g.size.norm();
+    case GeometryType::kSphere:
+      return g.radius;
+    case GeometryType::kCylinder:
+      return std::hypot(g.radius, 0.5 * g.length);
+    case GeometryType::kCapsule:
+      return g.radius + 0.5 * g.length;
   }
   return 0.0;
 }
@@ -63,11 +67,11 @@ LocalObstacles relevant_obstacles(const Model& model, const Group& group, Data& 
                                   const Environment& environment, ConfigView c_init,
                                   ConfigView c_goal, const ObstacleFrameSettings& settings) {
   AGP_DEMAND(static_cast<int>(c_init.size()) == group.nq,
-             "relevant obstacles: c_init has " << c_init.size() << " values, group '"
-                                               << group.name << "' has nq = " << group.nq);
+             "relevant obstacles: c_init has " << c_init.size() << " values, group '" << group.name
+                                               << "' has nq = " << group.nq);
   AGP_DEMAND(static_cast<int>(c_goal.size()) == group.nq,
-             "relevant obstacles: c_goal has " << c_goal.size() << " values, group '"
-                                               << group.name << "' has nq = " << group.nq);
+             "relevant obstacles: c_goal has " << c_goal.size() << " values, group '" << group.name
+                                               << "' has nq = " << group.nq);
   const Iso3 X_WF_init = end_effector_pose(model, group, c_init, data);
   const Iso3 X_WF_goal = end_effector_pose(model, group, c_goal, data);
   return relevant_obstacles(environment, X_WF_init, X_WF_goal, settings);

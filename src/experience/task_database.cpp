@@ -128,16 +128,22 @@ void obstacle_features(const LocalObstacles& o, double* f) {
   }
 }
 
-
 }  // namespace
 
 TaskIndex::TaskIndex(const ConfigSpace& space) : space_(space), nq_(space.nq()) {
   for (const ConfigSpace::Coordinate& c : space_.coordinates()) {
     switch (c.type) {
-      case JointType::kBall: m_ += 9; break;
-      case JointType::kContinuous: m_ += 2; break;
-      case JointType::kFixed: break;
-      default: m_ += 1; break;
+      case JointType::kBall:
+        m_ += 9;
+        break;
+      case JointType::kContinuous:
+        m_ += 2;
+        break;
+      case JointType::kFixed:
+        break;
+      default:
+        m_ += 1;
+        break;
     }
   }
 }
@@ -188,7 +194,9 @@ void TaskIndex::append_slot(Slots& slots, std::uint32_t task, const double* poin
   }
 }
 
-void TaskIndex::reserve(std::size_t n) { records_.reserve(n); }
+void TaskIndex::reserve(std::size_t n) {
+  records_.reserve(n);
+}
 
 void TaskIndex::add(TaskRecord record) {
   add_unindexed(std::move(record));
@@ -254,7 +262,7 @@ void TaskIndex::rebuild() {
 struct TaskIndex::Query {
   const double* z;
   ConfigView c_init, c_goal;
-  const double* obstacles_xyz;       // init-frame obstacles, then goal-frame ones
+  const double* obstacles_xyz;  // init-frame obstacles, then goal-frame ones
   std::size_t num_init, num_goal;
   const TaskComparisonSettings* settings;
 };
@@ -327,8 +335,9 @@ int TaskIndex::build_node(std::vector<std::uint32_t>& order, const std::vector<d
   return id;
 }
 
-// Lower bound of dist(T, T') over the tasks T' under `node`, already slackened.
-double TaskIndex::node_bound(int node, const Query& q) const {
+// Lower bound of dist(T, T') over the tasks T' under `node`, already slackened. The obstacle
+// part (the costlier one) is skipped when the configuration part alone exceeds `limit`.
+double TaskIndex::node_bound(int node, const Query& q, double limit) const {
   const std::size_t dim = 2 * static_cast<std::size_t>(m_);
   const double* lo = box_lo_.data() + static_cast<std::size_t>(node) * dim;
   const double* hi = box_hi_.data() + static_cast<std::size_t>(node) * dim;
@@ -336,16 +345,15 @@ double TaskIndex::node_bound(int node, const Query& q) const {
   const double g0 = box_gap2(lo, hi, q.z, mm);
   const double g1 = box_gap2(lo + mm, hi + mm, q.z + mm, mm);
   const TaskComparisonSettings& s = *q.settings;
+  const double config = s.h1 * (std::sqrt(g0) + std::sqrt(g1) - 2.0 * kBoundAbsoluteSlack);
+  if (config * (1.0 - kBoundRelativeSlack) > limit || s.h2 == 0.0)
+    return config * (1.0 - kBoundRelativeSlack);
   const Node& n = nodes_[static_cast<std::size_t>(node)];
-  double obstacles = 0.0;
-  if (s.h2 > 0.0) {
-    obstacles = obstacle_bound(n.obstacles[0], q.obstacles_xyz, q.num_init,
-                               s.missing_obstacle_cost) +
-                obstacle_bound(n.obstacles[1], q.obstacles_xyz + 3 * q.num_init, q.num_goal,
-                               s.missing_obstacle_cost);
-  }
-  return (s.h1 * (std::sqrt(g0) + std::sqrt(g1) - 2.0 * kBoundAbsoluteSlack) + s.h2 * obstacles) *
-         (1.0 - kBoundRelativeSlack);
+  const double obstacles =
+      obstacle_bound(n.obstacles[0], q.obstacles_xyz, q.num_init, s.missing_obstacle_cost) +
+      obstacle_bound(n.obstacles[1], q.obstacles_xyz + 3 * q.num_init, q.num_goal,
+                     s.missing_obstacle_cost);
+  return (config + s.h2 * obstacles) * (1.0 - kBoundRelativeSlack);
 }
 
 void TaskIndex::scan(const Slots& slots, std::size_t slot, const Query& q,
@@ -355,9 +363,9 @@ void TaskIndex::scan(const Slots& slots, std::size_t slot, const Query& q,
   const TaskComparisonSettings& s = *q.settings;
   const double* p = slots.point.data() + slot * dim;
   ++best.scanned;
-  const double config_bound = s.h1 * (std::sqrt(point_gap2(p, q.z, mm)) +
-                                      std::sqrt(point_gap2(p + mm, q.z + mm, mm)) -
-                                      2.0 * kBoundAbsoluteSlack);
+  const double config_bound =
+      s.h1 * (std::sqrt(point_gap2(p, q.z, mm)) + std::sqrt(point_gap2(p + mm, q.z + mm, mm)) -
+              2.0 * kBoundAbsoluteSlack);
   if (config_bound * (1.0 - kBoundRelativeSlack) > best.distance.total) return;
 
   // The obstacle term is exact and cheap (a few obstacles a frame): take it before the metric.
@@ -410,7 +418,7 @@ ExampleMatch TaskIndex::pick(ConfigView c_init, ConfigView c_goal, const LocalOb
     for (const auto* list : {&obstacles.init, &obstacles.goal})
       for (const LocalObstacle& o : *list)
         for (int j = 0; j < 3; ++j) work[k++] = o.p_FO[j];
-    const Query q{work.data(),         c_init, c_goal, work.data() + dim, obstacles.init.size(),
+    const Query q{work.data(),           c_init,   c_goal, work.data() + dim, obstacles.init.size(),
                   obstacles.goal.size(), &settings};
 
     // Unindexed tasks first (the most recent ones), then best-first over the tree: the node of
@@ -424,7 +432,7 @@ ExampleMatch TaskIndex::pick(ConfigView c_init, ConfigView c_goal, const LocalOb
       };
       std::vector<Entry> heap;
       heap.reserve(256);
-      heap.push_back({node_bound(0, q), 0});
+      heap.push_back({node_bound(0, q, best.distance.total), 0});
       while (!heap.empty()) {
         std::pop_heap(heap.begin(), heap.end());
         const Entry e = heap.back();
@@ -437,7 +445,7 @@ ExampleMatch TaskIndex::pick(ConfigView c_init, ConfigView c_goal, const LocalOb
           continue;
         }
         for (const int child : {node.left, node.right}) {
-          const double b = node_bound(child, q);
+          const double b = node_bound(child, q, best.distance.total);
           if (b > best.distance.total) continue;
           heap.push_back({b, child});
           std::push_heap(heap.begin(), heap.end());
@@ -467,8 +475,7 @@ class Statement {
   Statement(sqlite3* db, const std::string& sql, const std::string& file) : db_(db) {
     const int rc = sqlite3_prepare_v2(db, sql.c_str(), -1, &stmt_, nullptr);
     if (rc != SQLITE_OK)
-      AGP_THROW("task database '" << file << "': " << sqlite3_errmsg(db) << " (in: " << sql
-                                  << ")");
+      AGP_THROW("task database '" << file << "': " << sqlite3_errmsg(db) << " (in: " << sql << ")");
   }
   ~Statement() { sqlite3_finalize(stmt_); }
   Statement(const Statement&) = delete;
@@ -502,8 +509,8 @@ std::string encode_doubles(const double* v, std::size_t n) {
   std::string out(n * 8, '\0');
   for (std::size_t i = 0; i < n; ++i) {
     std::uint64_t bits = std::bit_cast<std::uint64_t>(v[i]);
-    for (int b = 0; b < 8; ++b) out[i * 8 + static_cast<std::size_t>(b)] =
-        static_cast<char>((bits >> (8 * b)) & 0xffu);
+    for (int b = 0; b < 8; ++b)
+      out[i * 8 + static_cast<std::size_t>(b)] = static_cast<char>((bits >> (8 * b)) & 0xffu);
   }
   return out;
 }
@@ -557,7 +564,8 @@ LocalObstacles obstacles_from_json(const std::string& text, const std::string& w
 std::string utc_now_iso8601() {
   const auto now = std::chrono::system_clock::now();
   const std::time_t t = std::chrono::system_clock::to_time_t(now);
-  const auto ms = std::chrono::duration_cast<std::chrono::milliseconds>(now.time_since_epoch()) % 1000;
+  const auto ms =
+      std::chrono::duration_cast<std::chrono::milliseconds>(now.time_since_epoch()) % 1000;
   std::tm tm{};
   gmtime_r(&t, &tm);
   char buf[40];
@@ -685,8 +693,8 @@ TaskDatabase::TaskDatabase(const std::string& path, const ConfigSpace& space,
     }
   } else {
     AGP_DEMAND(application_id == kApplicationId,
-               "'" << file << "' is not an agp task database (SQLite application_id " << application_id
-                   << ", expected " << kApplicationId << ")");
+               "'" << file << "' is not an agp task database (SQLite application_id "
+                   << application_id << ", expected " << kApplicationId << ")");
     AGP_DEMAND(user_version == kSchemaVersion,
                "task database '" << file << "' has schema version " << user_version
                                  << "; this agp reads version " << kSchemaVersion
@@ -719,8 +727,7 @@ TaskDatabase::TaskDatabase(const std::string& path, const ConfigSpace& space,
     AGP_THROW("task database '" << file << "' was made for model '" << their_model << "', group '"
                                 << their_group << "' (signature " << their_hash
                                 << "), not for model '" << signature_.model_name << "', group '"
-                                << signature_.group_name << "' (signature "
-                                << signature_.hash_hex()
+                                << signature_.group_name << "' (signature " << signature_.hash_hex()
                                 << "); use another --db file for this robot");
   }
   const std::string their_frame = get("obstacle_frame");
@@ -742,10 +749,11 @@ TaskDatabase::TaskDatabase(const std::string& path, const ConfigSpace& space,
   exec(db, options_.durable ? "PRAGMA synchronous = FULL" : "PRAGMA synchronous = NORMAL", file);
 
   // Load every task into memory.
-  Statement s(db,
-              "SELECT id, created_at, scenario, source, example_id, nq, init, goal, num_attractors, "
-              "attractors, validation_insertions, obstacles FROM tasks ORDER BY id",
-              file);
+  Statement s(
+      db,
+      "SELECT id, created_at, scenario, source, example_id, nq, init, goal, num_attractors, "
+      "attractors, validation_insertions, obstacles FROM tasks ORDER BY id",
+      file);
   const int nq = space.nq();
   while (s.step(file)) {
     sqlite3_stmt* st = s.get();
@@ -780,8 +788,7 @@ TaskDatabase::TaskDatabase(const std::string& path, const ConfigSpace& space,
     r.c_init = Eigen::Map<const VecX>(init.data(), nq);
     r.c_goal = Eigen::Map<const VecX>(goal.data(), nq);
     r.attractors = blob(9, "attractors");
-    AGP_DEMAND(static_cast<std::int64_t>(r.attractors.size()) ==
-                   sqlite3_column_int64(st, 8) * nq,
+    AGP_DEMAND(static_cast<std::int64_t>(r.attractors.size()) == sqlite3_column_int64(st, 8) * nq,
                what << ": attractors hold " << r.attractors.size() << " values, expected "
                     << sqlite3_column_int64(st, 8) << " x " << nq);
     r.validation_insertions = sqlite3_column_int(st, 10);
@@ -807,8 +814,10 @@ std::int64_t TaskDatabase::insert(TaskRecord record) {
   record.validate(signature_.nq, "task database '" + file + "', new task");
   record.created_at = utc_now_iso8601();
   sqlite3* db = db_->db;
-  const std::string init = encode_doubles(record.c_init.data(), static_cast<std::size_t>(record.nq()));
-  const std::string goal = encode_doubles(record.c_goal.data(), static_cast<std::size_t>(record.nq()));
+  const std::string init =
+      encode_doubles(record.c_init.data(), static_cast<std::size_t>(record.nq()));
+  const std::string goal =
+      encode_doubles(record.c_goal.data(), static_cast<std::size_t>(record.nq()));
   const std::string attractors = encode_doubles(record.attractors.data(), record.attractors.size());
   const std::string obstacles = obstacles_to_json(record.obstacles).dump();
 

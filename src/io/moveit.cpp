@@ -68,7 +68,9 @@ std::string header_frame(const YNode& parent) {  // std_msgs/Header
   return h.get_string("frame_id", "");
 }
 
-bool is_world_frame(const std::string& f) { return f.empty() || f == "world" || f == "/world"; }
+bool is_world_frame(const std::string& f) {
+  return f.empty() || f == "world" || f == "/world";
+}
 
 std::string lower(std::string s) {
   for (auto& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
@@ -238,8 +240,8 @@ void read_acm(const YNode& acm, const std::vector<std::string>& ids, MoveItPlann
   for (std::size_t i = 0; i < names.size(); ++i) {
     const YNode row0 = rows.at(i);
     // Either a plain list of booleans or the message form {enabled: [...]}.
-    const YNode row = row0.is_map() ? (row0.allow_keys({"enabled"}), row0.required("enabled"))
-                                    : rows.at(i);
+    const YNode row =
+        row0.is_map() ? (row0.allow_keys({"enabled"}), row0.required("enabled")) : rows.at(i);
     if (row.size() != names.size()) {
       std::ostringstream os;
       os << "has " << row.size() << " entries, expected " << names.size();
@@ -326,8 +328,8 @@ void reject_constraints(const YNode& c, const std::string& what) {  // moveit_ms
 
 MoveItMotionPlanRequest read_request(const YNode& root) {
   root.allow_keys({"workspace_parameters", "start_state", "goal_constraints", "path_constraints",
-                   "trajectory_constraints", "reference_trajectories", "pipeline_id",
-                   "planner_id", "group_name", "num_planning_attempts", "allowed_planning_time",
+                   "trajectory_constraints", "reference_trajectories", "pipeline_id", "planner_id",
+                   "group_name", "num_planning_attempts", "allowed_planning_time",
                    "max_velocity_scaling_factor", "max_acceleration_scaling_factor",
                    "cartesian_speed_end_effector_link", "cartesian_speed_limited_link",
                    "max_cartesian_speed"});
@@ -365,8 +367,8 @@ MoveItMotionPlanRequest read_request(const YNode& root) {
   const YNode g = goals.at(0);
   g.allow_keys({"name", "joint_constraints", "position_constraints", "orientation_constraints",
                 "visibility_constraints"});
-  for (const char* key : {"position_constraints", "orientation_constraints",
-                          "visibility_constraints"})
+  for (const char* key :
+       {"position_constraints", "orientation_constraints", "visibility_constraints"})
     reject_nonempty(g, key, "only joint-space goals are supported");
   const YNode jc = g.required("joint_constraints");
   if (jc.size() == 0) jc.fail("the goal has no joint constraints");
@@ -375,11 +377,12 @@ MoveItMotionPlanRequest read_request(const YNode& root) {
     c.allow_keys({"joint_name", "position", "tolerance_above", "tolerance_below", "weight"});
     const std::string name = c.required("joint_name").as_string();
     const double value = c.required("position").as_double();
-    const double above = c.has("tolerance_above") ? c.child("tolerance_above").as_non_negative() : 0;
-    const double below = c.has("tolerance_below") ? c.child("tolerance_below").as_non_negative() : 0;
+    const double above =
+        c.has("tolerance_above") ? c.child("tolerance_above").as_non_negative() : 0;
+    const double below =
+        c.has("tolerance_below") ? c.child("tolerance_below").as_non_negative() : 0;
     if (c.has("weight")) (void)c.child("weight").as_double();
-    if (!req.goal.emplace(name, value).second)
-      c.fail("joint '" + name + "' is constrained twice");
+    if (!req.goal.emplace(name, value).second) c.fail("joint '" + name + "' is constrained twice");
     req.goal_tolerance.emplace(name, std::make_pair(above, below));
   }
   return req;

@@ -25,13 +25,20 @@ using io_detail::YNode;
 
 std::string_view to_string(QueryKind kind) {
   switch (kind) {
-    case QueryKind::kConfig: return "config";
-    case QueryKind::kNamed: return "named";
-    case QueryKind::kRandomFree: return "random_free";
-    case QueryKind::kEeTarget: return "ee_target";
-    case QueryKind::kMoveItRequest: return "moveit_request";
-    case QueryKind::kPreviousGoal: return "previous_goal";
-    case QueryKind::kChoice: return "choice";
+    case QueryKind::kConfig:
+      return "config";
+    case QueryKind::kNamed:
+      return "named";
+    case QueryKind::kRandomFree:
+      return "random_free";
+    case QueryKind::kEeTarget:
+      return "ee_target";
+    case QueryKind::kMoveItRequest:
+      return "moveit_request";
+    case QueryKind::kPreviousGoal:
+      return "previous_goal";
+    case QueryKind::kChoice:
+      return "choice";
   }
   return "unknown";
 }
@@ -60,8 +67,7 @@ struct Parser {
 
   // ------------------------------------------------------------------ configurations
   bool in_group(int link) const {
-    return std::find(sc.group.joints.begin(), sc.group.joints.end(), link) !=
-           sc.group.joints.end();
+    return std::find(sc.group.joints.begin(), sc.group.joints.end(), link) != sc.group.joints.end();
   }
 
   // Reads {joint: value or [w, x, y, z]} into (name, values) pairs.
@@ -113,10 +119,9 @@ struct Parser {
         std::vector<std::string> need = j.merged_from;
         if (need.empty()) need.push_back(j.name);
         for (const auto& n : need) {
-          const bool named =
-              std::any_of(mine.begin(), mine.end(), [&](const auto& p) {
-                return p.first == n || p.first == j.name;
-              });
+          const bool named = std::any_of(mine.begin(), mine.end(), [&](const auto& p) {
+            return p.first == n || p.first == j.name;
+          });
           if (!named) where.fail("no value for group joint '" + n + "'");
         }
       }
@@ -125,7 +130,8 @@ struct Parser {
     tmp.fixed_posture = m.neutral();
     with_context(where, [&] { set_fixed_posture(m, tmp, mine); });
     VecX q(sc.group.nq);
-    sc.group.from_full(m, tmp.fixed_posture, ConfigSpan(q.data(), static_cast<std::size_t>(q.size())));
+    sc.group.from_full(m, tmp.fixed_posture,
+                       ConfigSpan(q.data(), static_cast<std::size_t>(q.size())));
     return q;
   }
 
@@ -266,9 +272,8 @@ struct Parser {
       const YNode j = g.child("joints");
       const auto names = j.as_strings();
       if (names.empty()) j.fail("the group needs at least one joint");
-      sc.group = with_context(j, [&] {
-        return make_group(sc.model, g.get_string("name", "group"), names);
-      });
+      sc.group = with_context(
+          j, [&] { return make_group(sc.model, g.get_string("name", "group"), names); });
     } else {
       const YNode s = g.child("srdf_group");
       if (!srdf) s.fail("'srdf_group' needs 'robot.srdf'");
@@ -367,8 +372,8 @@ struct Parser {
     for (std::size_t i = 0; i < list.size(); ++i) {
       const YNode n = list.at(i);
       n.require_map();
-      const int frame = n.has("frame") ? find_frame(n.child("frame"), n.child("frame").as_string())
-                                       : -1;
+      const int frame =
+          n.has("frame") ? find_frame(n.child("frame"), n.child("frame").as_string()) : -1;
       if (n.has("moveit_scene")) {
         n.allow_keys({"moveit_scene", "frame", "prefix"});
         const YNode s = n.child("moveit_scene");
@@ -384,8 +389,8 @@ struct Parser {
         }
         continue;
       }
-      n.allow_keys({"name", "frame", "box", "sphere", "cylinder", "capsule", "pose",
-                    "touch_links"});
+      n.allow_keys(
+          {"name", "frame", "box", "sphere", "cylinder", "capsule", "pose", "touch_links"});
       Obstacle o;
       o.name = n.required("name").as_string();
       if (o.name.empty()) n.child("name").fail("obstacle names must not be empty");
@@ -487,8 +492,8 @@ struct Parser {
         q.region = read_box(r);
         q.has_region = true;
       }
-      q.max_attempts = n.has("max_attempts") ? n.child("max_attempts").as_int_in(1, 100000000)
-                                             : 10000;
+      q.max_attempts =
+          n.has("max_attempts") ? n.child("max_attempts").as_int_in(1, 100000000) : 10000;
     } else if (kind == "ee_target") {
       n.allow_keys({"kind", "frame", "position", "orientation", "orientation_tolerance",
                     "position_tolerance", "angle_tolerance", "ik_restarts", "ik_iterations",
@@ -517,12 +522,11 @@ struct Parser {
       if (n.has("position_tolerance"))
         q.position_tolerance = n.child("position_tolerance").as_positive();
       if (n.has("angle_tolerance")) q.angle_tolerance = n.child("angle_tolerance").as_positive();
-      q.ik_restarts = n.has("ik_restarts") ? n.child("ik_restarts").as_int_in(1, 100000)
-                                           : q.ik_restarts;
-      q.ik_iterations = n.has("ik_iterations") ? n.child("ik_iterations").as_int_in(1, 1000000)
-                                               : q.ik_iterations;
-      q.max_attempts = n.has("max_attempts") ? n.child("max_attempts").as_int_in(1, 10000000)
-                                             : 200;
+      q.ik_restarts =
+          n.has("ik_restarts") ? n.child("ik_restarts").as_int_in(1, 100000) : q.ik_restarts;
+      q.ik_iterations =
+          n.has("ik_iterations") ? n.child("ik_iterations").as_int_in(1, 1000000) : q.ik_iterations;
+      q.max_attempts = n.has("max_attempts") ? n.child("max_attempts").as_int_in(1, 10000000) : 200;
     } else if (kind == "moveit_request") {
       n.allow_keys({"kind", "file"});
       q.kind = QueryKind::kMoveItRequest;
@@ -541,7 +545,8 @@ struct Parser {
       }
     } else if (kind == "previous_goal") {
       n.allow_keys({"kind", "first"});
-      if (!is_start) kind_node.fail("'previous_goal' is only for the start (and not inside 'choice')");
+      if (!is_start)
+        kind_node.fail("'previous_goal' is only for the start (and not inside 'choice')");
       q.kind = QueryKind::kPreviousGoal;
       const YNode f = n.required("first");
       auto first = std::make_shared<QuerySpec>(read_query(f, true));
@@ -566,8 +571,8 @@ struct Parser {
         q.weights.assign(q.options.size(), 1.0);
       }
     } else {
-      const std::vector<std::string> kinds = {"config",         "named",         "random_free",
-                                              "ee_target",      "moveit_request", "previous_goal",
+      const std::vector<std::string> kinds = {"config",    "named",          "random_free",
+                                              "ee_target", "moveit_request", "previous_goal",
                                               "choice"};
       const std::string guess = io_detail::closest_match(kind, kinds);
       kind_node.fail("unknown kind '" + kind +
@@ -613,7 +618,17 @@ struct Parser {
       MoveItProblem prob;
       prob.scene_path = scene;
       prob.request_path = request;
-      prob.environment = with_context(p, [&] { return load_planning_scene(scene); });
+      const MoveItPlanningScene ps =
+          with_context(p, [&] { return load_moveit_planning_scene(scene); });
+      // The scene's virtual joint places the robot; it must agree with the base pose.
+      if (!ps.X_W_virtual.isApprox(base_pose(sc.model), 1e-9)) {
+        std::ostringstream os;
+        os << scene << ": robot_state.multi_dof_joint_state puts the robot base at ["
+           << ps.X_W_virtual.translation().transpose() << "], the scenario's base_pose at ["
+           << base_pose(sc.model).translation().transpose() << "] (or they differ in rotation)";
+        p.fail(os.str());
+      }
+      prob.environment = ps.environment;
       const auto req = with_context(p, [&] { return load_motion_plan_request(request); });
       check_request_group(p, req, request);
       prob.start = request_config(p, req.start, request + ": start_state");
@@ -622,7 +637,8 @@ struct Parser {
       for (const auto& o : prob.environment.obstacles)
         for (const auto& own : gen.obstacles)
           if (own.obstacle.name == o.name)
-            p.fail(scene + ": obstacle '" + o.name + "' has the name of an obstacle of the "
+            p.fail(scene + ": obstacle '" + o.name +
+                   "' has the name of an obstacle of the "
                    "scenario file");
       gen.problems.push_back(std::move(prob));
     }
@@ -652,8 +668,8 @@ struct Parser {
         moved_obstacle[static_cast<std::size_t>(k)] = 1;
         m.obstacles.push_back(k);
         const PlacedObstacle& po = gen.obstacles[static_cast<std::size_t>(k)];
-        const Iso3 X_WF = po.frame < 0 ? Iso3::Identity()
-                                       : gen.frames[static_cast<std::size_t>(po.frame)].X_WF;
+        const Iso3 X_WF =
+            po.frame < 0 ? Iso3::Identity() : gen.frames[static_cast<std::size_t>(po.frame)].X_WF;
         centroid += (X_WF * po.obstacle.geometry.X_LG).translation();
       }
       m.pivot = centroid / static_cast<double>(list.size());
@@ -700,9 +716,11 @@ struct Parser {
 
   void read_tasks(const YNode& t) {
     t.allow_keys({"count", "start", "goal", "obstacle_motion", "problems", "validate"});
-    gen.count = t.has("count") ? t.child("count").as_int_in(1, 100000000) : 1;
     gen.validate = t.get_bool("validate", true);
     if (t.has("problems")) read_problems(t.child("problems"));
+    // Default length: one pass over the problems, else one task.
+    gen.count = t.has("count") ? t.child("count").as_int_in(1, 100000000)
+                               : std::max<int>(1, static_cast<int>(gen.problems.size()));
     gen.start = read_query(t.required("start"), true);
     gen.goal = read_query(t.required("goal"), false);
     std::vector<const QuerySpec*> all = {&gen.start, &gen.goal};
@@ -723,13 +741,15 @@ struct Parser {
     for (const auto& m : gen.motions) {
       const YNode where = t.child("obstacle_motion");
       if (m.keep_free_start && !gen.start.is_fixed())
-        where.fail(m.key + ": keep_free 'start' needs a start that does not depend on the "
+        where.fail(m.key +
+                   ": keep_free 'start' needs a start that does not depend on the "
                    "obstacles (config, named, moveit_request, previous_goal); a '" +
                    std::string(to_string(gen.start.kind)) + "' start is drawn free already");
       if (m.keep_free_goal && !gen.goal.is_fixed())
-        where.fail(m.key + ": keep_free 'goal' needs a goal that does not depend on the "
-                   "obstacles; a '" + std::string(to_string(gen.goal.kind)) +
-                   "' goal is drawn free already");
+        where.fail(m.key +
+                   ": keep_free 'goal' needs a goal that does not depend on the "
+                   "obstacles; a '" +
+                   std::string(to_string(gen.goal.kind)) + "' goal is drawn free already");
     }
   }
 
@@ -749,8 +769,8 @@ struct Parser {
   }
 
   Scenario parse(const YNode& root) {
-    root.allow_keys({"name", "description", "seed", "robot", "collision", "frames", "obstacles",
-                     "tasks"});
+    root.allow_keys(
+        {"name", "description", "seed", "robot", "collision", "frames", "obstacles", "tasks"});
     sc.source = file;
     sc.name = root.get_string("name", std::filesystem::path(file).stem().string());
     sc.description = root.get_string("description", "");

@@ -25,8 +25,12 @@ namespace agp {
 
 namespace {
 
-ConfigView view(const VecX& q) { return {q.data(), static_cast<std::size_t>(q.size())}; }
-ConfigSpan span(VecX& q) { return {q.data(), static_cast<std::size_t>(q.size())}; }
+ConfigView view(const VecX& q) {
+  return {q.data(), static_cast<std::size_t>(q.size())};
+}
+ConfigSpan span(VecX& q) {
+  return {q.data(), static_cast<std::size_t>(q.size())};
+}
 
 enum Stream : std::uint64_t { kObstacles = 0, kStart = 1, kGoal = 2 };
 
@@ -36,12 +40,14 @@ struct Drawn {
   std::optional<Iso3> target;
 };
 
-std::string task_prefix(int index) { return "task " + std::to_string(index) + ": "; }
+std::string task_prefix(int index) {
+  return "task " + std::to_string(index) + ": ";
+}
 
 }  // namespace
 
 struct TaskGenerator::Impl {
-  const Scenario& sc;
+  const Scenario sc;  // a copy: the generator does not depend on the caller's scenario living
   const TaskGeneratorSpec& gen;
   ConfigSpace space;
   Data data;
@@ -52,14 +58,16 @@ struct TaskGenerator::Impl {
   std::uint64_t cached_seed = 0;
   int cached_index = -1;
   VecX cached_goal;
+  std::optional<Iso3> cached_goal_target;
+  const Environment no_obstacles;
 
   explicit Impl(const Scenario& s)
       : sc(s),
-        gen(*s.generator),
-        space(s.model, s.group),
-        data(s.model),
-        checker(s.model, s.group, s.collision, s.disabled_collisions) {
-    checker.set_attached(s.attached);
+        gen(*sc.generator),
+        space(sc.model, sc.group),
+        data(sc.model),
+        checker(sc.model, sc.group, sc.collision, sc.disabled_collisions) {
+    checker.set_attached(sc.attached);
   }
 
   // ---------------------------------------------------------------- diagnostics
@@ -146,7 +154,8 @@ struct TaskGenerator::Impl {
         bool ok = false;
         for (int attempt = 0; attempt < m.max_attempts && !ok; ++attempt) {
           Vec3 t;
-          for (int a = 0; a < 3; ++a) t[a] = rng.uniform(m.translation.lower[a], m.translation.upper[a]);
+          for (int a = 0; a < 3; ++a)
+            t[a] = rng.uniform(m.translation.lower[a], m.translation.upper[a]);
           const double yaw = rng.uniform(m.yaw_lower, m.yaw_upper);
           t = frame_pose(before, m.translation_frame).linear() * t;
           if (m.frame >= 0) {
@@ -172,8 +181,8 @@ struct TaskGenerator::Impl {
           AGP_THROW(sc.source << ": " << task_prefix(index) << m.key << ": no pose of the moved "
                               << "obstacles clear of the "
                               << (m.keep_free_start && m.keep_free_goal ? "start and goal"
-                                  : m.keep_free_start                  ? "start"
-                                                                       : "goal")
+                                  : m.keep_free_start                   ? "start"
+                                                                        : "goal")
                               << " in " << m.max_attempts
                               << " draws; narrow the ranges or raise max_attempts");
       }
@@ -211,12 +220,13 @@ struct TaskGenerator::Impl {
   }
 
   // Fixed kinds (drawn before the obstacles).
-  Drawn draw_fixed(const QuerySpec& q, bool is_start, int index, int problem,
-                   std::uint64_t seed) {
+  Drawn draw_fixed(const QuerySpec& q, bool is_start, int index, int problem, std::uint64_t seed) {
     Drawn d;
     switch (q.kind) {
       case QueryKind::kConfig:
-      case QueryKind::kNamed: d.q = q.config; break;
+      case QueryKind::kNamed:
+        d.q = q.config;
+        break;
       case QueryKind::kMoveItRequest: {
         if (q.request >= 0) {
           const auto& r = gen.requests[static_cast<std::size_t>(q.request)];
@@ -227,8 +237,11 @@ struct TaskGenerator::Impl {
         }
         break;
       }
-      case QueryKind::kPreviousGoal: d.q = goal_of(seed, index - 1); break;
-      default: AGP_ASSERT(false, "draw_fixed on a drawn kind");
+      case QueryKind::kPreviousGoal:
+        d = goal_of(seed, index - 1);
+        break;
+      default:
+        AGP_ASSERT(false, "draw_fixed on a drawn kind");
     }
     return d;
   }
@@ -250,8 +263,8 @@ struct TaskGenerator::Impl {
       if (checker.is_valid(view(d.q))) return d;
     }
     AGP_THROW(sc.source << ": " << task_prefix(index) << q.key
-                        << " (random_free): no collision-free configuration in "
-                        << q.max_attempts << " draws (" << in_region
+                        << " (random_free): no collision-free configuration in " << q.max_attempts
+                        << " draws (" << in_region
                         << (q.has_region ? " with the tool in ee_region" : " drawn")
                         << ", all in collision); enlarge the region or raise max_attempts");
   }
@@ -269,14 +282,15 @@ struct TaskGenerator::Impl {
     int unreachable = 0, colliding = 0;
     for (int attempt = 0; attempt < q.max_attempts; ++attempt) {
       Iso3 X_FT = Iso3::Identity();
-      for (int a = 0; a < 3; ++a) X_FT.translation()[a] = rng.uniform(q.region.lower[a], q.region.upper[a]);
+      for (int a = 0; a < 3; ++a)
+        X_FT.translation()[a] = rng.uniform(q.region.lower[a], q.region.upper[a]);
       if (q.has_orientation) {
         // A rotation of angle uniform in [0, tolerance] about a uniformly random axis.
         Vec3 axis(rng.normal(), rng.normal(), rng.normal());
         const double angle = rng.uniform(0.0, q.orientation_tolerance);
         if (axis.norm() < 1e-12) axis = Vec3::UnitZ();
-        X_FT.linear() = (q.R_FT * Quat(Eigen::AngleAxisd(angle, axis.normalized())))
-                            .toRotationMatrix();
+        X_FT.linear() =
+            (q.R_FT * Quat(Eigen::AngleAxisd(angle, axis.normalized()))).toRotationMatrix();
       }
       const Iso3 X_WT = X_WF * X_FT;
       bool reached = false;
@@ -301,16 +315,19 @@ struct TaskGenerator::Impl {
     }
     AGP_THROW(sc.source << ": " << task_prefix(index) << q.key << " (ee_target): no "
                         << "collision-free IK solution for " << q.max_attempts << " targets ("
-                        << unreachable << " not reached in " << q.ik_restarts
-                        << " IK runs, " << colliding << " reached only in collision); move the "
+                        << unreachable << " not reached in " << q.ik_restarts << " IK runs, "
+                        << colliding << " reached only in collision); move the "
                         << "target region within reach or raise max_attempts / ik_restarts");
   }
 
   Drawn draw_in_environment(const QuerySpec& q, int index, Rng& rng, const Placement& p) {
     switch (q.kind) {
-      case QueryKind::kRandomFree: return draw_random_free(q, index, rng, p);
-      case QueryKind::kEeTarget: return draw_ee_target(q, index, rng, p);
-      default: AGP_ASSERT(false, "draw_in_environment on a fixed kind");
+      case QueryKind::kRandomFree:
+        return draw_random_free(q, index, rng, p);
+      case QueryKind::kEeTarget:
+        return draw_ee_target(q, index, rng, p);
+      default:
+        AGP_ASSERT(false, "draw_in_environment on a fixed kind");
     }
     return {};
   }
@@ -321,11 +338,21 @@ struct TaskGenerator::Impl {
                           << ", " << to_string(spec.kind) << ") is outside the joint limits");
     if (!checker.is_valid(view(q)))
       AGP_THROW(sc.source << ": " << task_prefix(t.index) << "the " << what << " (" << spec.key
-                          << ", " << to_string(spec.kind) << ") is in collision: "
-                          << describe_contacts(q)
+                          << ", " << to_string(spec.kind)
+                          << ") is in collision: " << describe_contacts(q)
                           << (spec.is_fixed() ? "; add keep_free to the obstacle motions that "
                                                 "reach it, or change the configuration"
                                               : ""));
+  }
+
+  void validate_alone(int index, const char* what, const VecX& q, const QuerySpec& spec) {
+    if (!space.is_finite(view(q)) || !space.within_limits(view(q), 1e-9))
+      AGP_THROW(sc.source << ": " << task_prefix(index) << "the " << what << " (" << spec.key
+                          << ", " << to_string(spec.kind) << ") is outside the joint limits");
+    if (!checker.is_valid(view(q)))
+      AGP_THROW(sc.source << ": " << task_prefix(index) << "the " << what << " (" << spec.key
+                          << ", " << to_string(spec.kind)
+                          << ") is in collision without any obstacle: " << describe_contacts(q));
   }
 
   // ---------------------------------------------------------------- a task
@@ -349,6 +376,13 @@ struct TaskGenerator::Impl {
     if (start_spec.is_fixed()) start = draw_fixed(start_spec, true, index, t.problem, seed);
     if (goal_spec.is_fixed()) goal = draw_fixed(goal_spec, false, index, t.problem, seed);
 
+    // A fixed start or goal the robot itself makes invalid (self-collision, the held posture,
+    // the attached object) is named here rather than as a keep_free failure.
+    if (gen.validate && (start || goal)) {
+      checker.set_environment(no_obstacles);
+      if (start) validate_alone(index, "start", start->q, start_spec);
+      if (goal) validate_alone(index, "goal", goal->q, goal_spec);
+    }
     std::vector<const VecX*> keep_start, keep_goal;
     if (start) keep_start.push_back(&start->q);
     if (goal) keep_goal.push_back(&goal->q);
@@ -373,18 +407,19 @@ struct TaskGenerator::Impl {
     cached_seed = seed;
     cached_index = index;
     cached_goal = t.goal;
+    cached_goal_target = t.goal_target;
     return t;
   }
 
   // The goal of task `index` (for a previous_goal start), from the cache when the tasks are
   // drawn in order, else by drawing the tasks from the last one known.
-  VecX goal_of(std::uint64_t seed, int index) {
-    if (cached && cached_seed == seed && cached_index == index) return cached_goal;
-    int from = 0;
-    if (cached && cached_seed == seed && cached_index < index) from = cached_index + 1;
-    VecX g;
-    for (int i = from; i <= index; ++i) g = make(seed, i).goal;
-    return g;
+  Drawn goal_of(std::uint64_t seed, int index) {
+    if (!(cached && cached_seed == seed && cached_index == index)) {
+      int from = 0;
+      if (cached && cached_seed == seed && cached_index < index) from = cached_index + 1;
+      for (int i = from; i <= index; ++i) (void)make(seed, i);
+    }
+    return {cached_goal, cached_goal_target};
   }
 };
 
@@ -397,11 +432,13 @@ TaskGenerator::~TaskGenerator() = default;
 TaskGenerator::TaskGenerator(TaskGenerator&&) noexcept = default;
 TaskGenerator& TaskGenerator::operator=(TaskGenerator&&) noexcept = default;
 
-Task TaskGenerator::make(std::uint64_t seed, int index) { return impl_->make(seed, index); }
+Task TaskGenerator::make(std::uint64_t seed, int index) {
+  return impl_->make(seed, index);
+}
 
 std::vector<Task> TaskGenerator::make_range(std::uint64_t seed, int first, int count) {
-  AGP_DEMAND(first >= 0 && count >= 0, "task range must be non-negative, got first = "
-                                           << first << ", count = " << count);
+  AGP_DEMAND(first >= 0 && count >= 0,
+             "task range must be non-negative, got first = " << first << ", count = " << count);
   std::vector<Task> out;
   out.reserve(static_cast<std::size_t>(count));
   for (int i = 0; i < count; ++i) out.push_back(impl_->make(seed, first + i));

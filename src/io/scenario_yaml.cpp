@@ -62,7 +62,9 @@ std::string YNode::where() const {
   return os.str();
 }
 
-void YNode::fail(const std::string& message) const { AGP_THROW(where() << message); }
+void YNode::fail(const std::string& message) const {
+  AGP_THROW(where() << message);
+}
 
 void YNode::require_map() const {
   if (!is_map()) fail("expected a map (key: value pairs), got " + scalar_text(node_));
@@ -370,8 +372,9 @@ bool parse_rotation(const YNode& node, Quat& out) {
     // A map, so that the (w, x, y, z) versus (x, y, z, w) order cannot be confused.
     const YNode q = node.child("quaternion");
     if (q.is_seq())
-      q.fail("write the quaternion as a map {w: .., x: .., y: .., z: ..} (a list is ambiguous "
-             "between the w-first and w-last conventions)");
+      q.fail(
+          "write the quaternion as a map {w: .., x: .., y: .., z: ..} (a list is ambiguous "
+          "between the w-first and w-last conventions)");
     q.allow_keys({"w", "x", "y", "z"});
     out = normalized_quaternion(q, q.required("w").as_double(), q.required("x").as_double(),
                                 q.required("y").as_double(), q.required("z").as_double());

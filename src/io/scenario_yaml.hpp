@@ -71,7 +71,7 @@ class YNode {
   int as_int_in(int lo, int hi) const;
   std::uint64_t as_uint64() const;
   bool as_bool() const;
-  std::vector<double> as_doubles() const;              // a sequence of finite numbers
+  std::vector<double> as_doubles() const;               // a sequence of finite numbers
   std::vector<double> as_doubles(std::size_t n) const;  // exactly n of them
   std::vector<std::string> as_strings() const;
   Vec3 as_vec3() const;
@@ -86,7 +86,8 @@ class YNode {
   YAML::Node node_;
   std::string path_;
   std::shared_ptr<const std::string> file_;
-  YAML::Mark mark_ = YAML::Mark::null_mark();  // of this node, or of the nearest existing ancestor when undefined
+  YAML::Mark mark_ =
+      YAML::Mark::null_mark();  // of this node, or of the nearest existing ancestor when undefined
   friend YNode make_child(const YNode& parent, YAML::Node node, std::string path);
 };
 

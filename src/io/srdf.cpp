@@ -39,9 +39,10 @@ struct Resolver {
   const std::set<int>& resolve(const std::string& name, const XmlElement& from) {
     if (auto it = resolved.find(name); it != resolved.end()) return it->second;
     const auto ge = group_elements.find(name);
-    AGP_DEMAND(ge != group_elements.end(), r.where(from) << "group '" << name << "' is not defined");
-    AGP_DEMAND(!in_progress.count(name), r.where(from) << "group '" << name
-                                                       << "' includes itself through its subgroups");
+    AGP_DEMAND(ge != group_elements.end(), r.where(from)
+                                               << "group '" << name << "' is not defined");
+    AGP_DEMAND(!in_progress.count(name),
+               r.where(from) << "group '" << name << "' includes itself through its subgroups");
     in_progress.insert(name);
     const XmlElement& g = *ge->second;
     const std::string ctx = "group '" + name + "'";
@@ -62,11 +63,13 @@ struct Resolver {
         std::vector<int> path;
         int k = tip;
         for (; k != base && k > 0; k = model.parent_link(k)) path.push_back(k);
-        AGP_DEMAND(k == base, r.where(c) << ctx << ": chain base_link '" << base_name
-                                         << "' is not an ancestor of tip_link '" << tip_name << "'");
+        AGP_DEMAND(k == base, r.where(c)
+                                  << ctx << ": chain base_link '" << base_name
+                                  << "' is not an ancestor of tip_link '" << tip_name << "'");
         joints.insert(path.begin(), path.end());
         group_links.push_back(base_name);
-        for (auto it = path.rbegin(); it != path.rend(); ++it) group_links.push_back(model.link(*it).name);
+        for (auto it = path.rbegin(); it != path.rend(); ++it)
+          group_links.push_back(model.link(*it).name);
       } else if (c.name == "group") {
         const std::string& sub = r.required(c, "name", ctx);
         const auto& s = resolve(sub, c);
@@ -105,7 +108,8 @@ const SrdfGroup* Srdf::find_group(const std::string& name) const {
   return nullptr;
 }
 
-const SrdfGroupState* Srdf::find_group_state(const std::string& group, const std::string& name) const {
+const SrdfGroupState* Srdf::find_group_state(const std::string& group,
+                                             const std::string& name) const {
   for (const auto& s : group_states)
     if (s.group == group && s.name == name) return &s;
   return nullptr;
@@ -114,8 +118,8 @@ const SrdfGroupState* Srdf::find_group_state(const std::string& group, const std
 Srdf load_srdf_string(const std::string& xml, const std::string& source, const Model& model) {
   const XmlReader r(source);
   const XmlElement doc = io_detail::parse_xml(xml, source);
-  AGP_DEMAND(doc.name == "robot", r.where(doc) << "root element is <" << doc.name
-                                               << ">, expected <robot>");
+  AGP_DEMAND(doc.name == "robot", r.where(doc)
+                                      << "root element is <" << doc.name << ">, expected <robot>");
   Srdf s;
   s.source = source;
   if (const std::string* n = doc.attribute("name")) s.robot_name = *n;
@@ -143,8 +147,8 @@ Srdf load_srdf_string(const std::string& xml, const std::string& source, const M
       st.name = r.required(e, "name", "group_state");
       st.group = r.required(e, "group", "group_state '" + st.name + "'");
       const std::string ctx = "group_state '" + st.name + "' of group '" + st.group + "'";
-      AGP_DEMAND(res.group_elements.count(st.group), r.where(e) << ctx << ": group '" << st.group
-                                                                << "' is not defined");
+      AGP_DEMAND(res.group_elements.count(st.group),
+                 r.where(e) << ctx << ": group '" << st.group << "' is not defined");
       for (const XmlElement* j : e.children_named("joint")) {
         const std::string& jn = r.required(*j, "name", ctx);
         const int k = res.joint(*j, jn, ctx);
@@ -155,7 +159,8 @@ Srdf load_srdf_string(const std::string& xml, const std::string& source, const M
         AGP_DEMAND(mj.nq == 0 || v.size() == expected,
                    r.where(*j) << ctx << ": joint '" << jn << "' takes " << expected
                                << " value(s), got " << v.size());
-        if (mj.nq == 0) continue;  // a fixed joint (e.g. a finger fixed in this URDF): no coordinate
+        if (mj.nq == 0)
+          continue;  // a fixed joint (e.g. a finger fixed in this URDF): no coordinate
         st.values.emplace_back(jn, std::move(v));
       }
       s.group_states.push_back(std::move(st));
@@ -175,8 +180,8 @@ Srdf load_srdf_string(const std::string& xml, const std::string& source, const M
       ee.group = r.required(e, "group", ctx);
       ee.parent_link = r.required(e, "parent_link", ctx);
       if (const std::string* pg = e.attribute("parent_group")) ee.parent_group = *pg;
-      AGP_DEMAND(res.group_elements.count(ee.group), r.where(e) << ctx << ": group '" << ee.group
-                                                                << "' is not defined");
+      AGP_DEMAND(res.group_elements.count(ee.group),
+                 r.where(e) << ctx << ": group '" << ee.group << "' is not defined");
       AGP_DEMAND(ee.parent_group.empty() || res.group_elements.count(ee.parent_group),
                  r.where(e) << ctx << ": parent_group '" << ee.parent_group << "' is not defined");
       res.link(e, ee.parent_link, ctx);

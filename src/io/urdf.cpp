@@ -68,16 +68,17 @@ Geometry read_geometry(const XmlReader& r, const XmlElement& collision, const st
   g.X_LG = r.origin(collision, ctx);
   if (shape.name == "box") {
     g.type = GeometryType::kBox;
-    AGP_DEMAND(shape.attribute("size") != nullptr,
-               r.where(shape) << ctx << ": <box> has no 'size' attribute");
+    AGP_DEMAND(shape.attribute("size") != nullptr, r.where(shape)
+                                                       << ctx << ": <box> has no 'size' attribute");
     g.size = r.vec3(shape, "size", ctx, Vec3::Zero());
-    AGP_DEMAND((g.size.array() > 0.0).all(), r.where(shape) << ctx << ": box size must be positive, got ("
-                                                            << g.size.transpose() << ")");
+    AGP_DEMAND((g.size.array() > 0.0).all(), r.where(shape)
+                                                 << ctx << ": box size must be positive, got ("
+                                                 << g.size.transpose() << ")");
   } else if (shape.name == "sphere") {
     g.type = GeometryType::kSphere;
     g.radius = r.number(shape, "radius", ctx, true);
-    AGP_DEMAND(g.radius > 0.0, r.where(shape) << ctx << ": sphere radius must be positive, got "
-                                              << g.radius);
+    AGP_DEMAND(g.radius > 0.0, r.where(shape)
+                                   << ctx << ": sphere radius must be positive, got " << g.radius);
   } else if (shape.name == "cylinder" || shape.name == "capsule") {
     const bool capsule = shape.name == "capsule";
     g.type = capsule ? GeometryType::kCapsule : GeometryType::kCylinder;
@@ -89,8 +90,9 @@ Geometry read_geometry(const XmlReader& r, const XmlElement& collision, const st
                r.where(shape) << ctx << ": " << shape.name << " length must be positive, got "
                               << g.length);
   } else if (shape.name == "mesh") {
-    AGP_THROW(r.where(shape) << ctx << ": collision mesh geometry is not supported (agp checks "
-                                       "collisions on boxes, cylinders, spheres and capsules)");
+    AGP_THROW(r.where(shape) << ctx
+                             << ": collision mesh geometry is not supported (agp checks "
+                                "collisions on boxes, cylinders, spheres and capsules)");
   } else {
     AGP_THROW(r.where(shape) << ctx << ": unknown collision geometry <" << shape.name << ">");
   }
@@ -117,8 +119,8 @@ const std::string& link_attribute(const XmlReader& r, const XmlElement& joint, c
 }
 
 RawModel validate(const XmlElement& doc, const XmlReader& r) {
-  AGP_DEMAND(doc.name == "robot", r.where(doc) << "root element is <" << doc.name
-                                               << ">, expected <robot>");
+  AGP_DEMAND(doc.name == "robot", r.where(doc)
+                                      << "root element is <" << doc.name << ">, expected <robot>");
   RawModel m;
   m.name = r.required(doc, "name", "robot");
   std::map<std::string, int> link_of;
@@ -156,13 +158,13 @@ RawModel validate(const XmlElement& doc, const XmlReader& r) {
     const std::string& parent = link_attribute(r, *je, "parent", ctx);
     const std::string& child = link_attribute(r, *je, "child", ctx);
     const auto p = link_of.find(parent);
-    AGP_DEMAND(p != link_of.end(), r.where(*je) << ctx << ": parent link '" << parent
-                                                << "' is not defined");
+    AGP_DEMAND(p != link_of.end(), r.where(*je)
+                                       << ctx << ": parent link '" << parent << "' is not defined");
     const auto c = link_of.find(child);
-    AGP_DEMAND(c != link_of.end(), r.where(*je) << ctx << ": child link '" << child
-                                                << "' is not defined");
-    AGP_DEMAND(p->second != c->second, r.where(*je) << ctx << ": link '" << parent
-                                                    << "' is its own parent");
+    AGP_DEMAND(c != link_of.end(), r.where(*je)
+                                       << ctx << ": child link '" << child << "' is not defined");
+    AGP_DEMAND(p->second != c->second, r.where(*je)
+                                           << ctx << ": link '" << parent << "' is its own parent");
     j.parent = p->second;
     j.child = c->second;
     j.X_PJ = r.origin(*je, ctx);
@@ -182,10 +184,10 @@ RawModel validate(const XmlElement& doc, const XmlReader& r) {
       j.upper = r.number(*lim, "upper", ctx, false, 0.0);
       j.velocity = r.number(*lim, "velocity", ctx, moves, 0.0);
       const double effort = r.number(*lim, "effort", ctx, moves, 0.0);
-      AGP_DEMAND(j.velocity >= 0.0, r.where(*lim) << ctx << ": velocity limit must be >= 0, got "
-                                                  << j.velocity);
-      AGP_DEMAND(effort >= 0.0, r.where(*lim) << ctx << ": effort limit must be >= 0, got "
-                                              << effort);
+      AGP_DEMAND(j.velocity >= 0.0,
+                 r.where(*lim) << ctx << ": velocity limit must be >= 0, got " << j.velocity);
+      AGP_DEMAND(effort >= 0.0, r.where(*lim)
+                                    << ctx << ": effort limit must be >= 0, got " << effort);
       if (j.type != JointType::kContinuous) {
         AGP_DEMAND(j.lower <= j.upper, r.where(*lim) << ctx << ": lower limit " << j.lower
                                                      << " > upper limit " << j.upper);
@@ -200,7 +202,8 @@ RawModel validate(const XmlElement& doc, const XmlReader& r) {
     if (cl.parent_joint >= 0) {
       const RawJoint& other = m.joints[static_cast<std::size_t>(cl.parent_joint)];
       AGP_THROW(r.where(*je) << ctx << ": link '" << child << "' has two parents: joint '"
-                             << other.name << "' (line " << other.line << ") already connects it to '"
+                             << other.name << "' (line " << other.line
+                             << ") already connects it to '"
                              << m.links[static_cast<std::size_t>(other.parent)].name << "'");
     }
     cl.parent_joint = index;
@@ -241,12 +244,14 @@ RawModel validate(const XmlElement& doc, const XmlReader& r) {
     int k = static_cast<int>(i);
     while (std::find(seen.begin(), seen.end(), k) == seen.end()) {
       seen.push_back(k);
-      k = m.joints[static_cast<std::size_t>(m.links[static_cast<std::size_t>(k)].parent_joint)].parent;
+      k = m.joints[static_cast<std::size_t>(m.links[static_cast<std::size_t>(k)].parent_joint)]
+              .parent;
     }
     std::string cycle;
     const int start = k;
     do {
-      const RawJoint& j = m.joints[static_cast<std::size_t>(m.links[static_cast<std::size_t>(k)].parent_joint)];
+      const RawJoint& j =
+          m.joints[static_cast<std::size_t>(m.links[static_cast<std::size_t>(k)].parent_joint)];
       cycle += (cycle.empty() ? "'" : ", '") + j.name + "' (line " + std::to_string(j.line) + ")";
       k = j.parent;
     } while (k != start);
@@ -264,7 +269,8 @@ RawModel validate(const XmlElement& doc, const XmlReader& r) {
 class CaptureLog : public console_bridge::OutputHandler {
  public:
   void log(const std::string& text, console_bridge::LogLevel level, const char*, int) override {
-    if (level >= console_bridge::CONSOLE_BRIDGE_LOG_WARN) messages += (messages.empty() ? "" : "; ") + text;
+    if (level >= console_bridge::CONSOLE_BRIDGE_LOG_WARN)
+      messages += (messages.empty() ? "" : "; ") + text;
   }
   std::string messages;
 };
@@ -297,7 +303,8 @@ urdf::ModelInterfaceSharedPtr parse_with_urdfdom(const std::string& xml, const s
 
 Iso3 to_iso3(const urdf::Pose& p) {
   Iso3 X = Iso3::Identity();
-  X.linear() = Quat(p.rotation.w, p.rotation.x, p.rotation.y, p.rotation.z).normalized().toRotationMatrix();
+  X.linear() =
+      Quat(p.rotation.w, p.rotation.x, p.rotation.y, p.rotation.z).normalized().toRotationMatrix();
   X.translation() = Vec3(p.position.x, p.position.y, p.position.z);
   return X;
 }
@@ -306,8 +313,8 @@ Iso3 to_iso3(const urdf::Pose& p) {
 void take_urdfdom_joints(const urdf::ModelInterface& um, RawModel& m, const std::string& source) {
   for (RawJoint& j : m.joints) {
     const auto uj = um.getJoint(j.name);
-    AGP_DEMAND(uj != nullptr, source << ":" << j.line << ": joint '" << j.name
-                                     << "' was dropped by urdfdom");
+    AGP_DEMAND(uj != nullptr,
+               source << ":" << j.line << ": joint '" << j.name << "' was dropped by urdfdom");
     j.X_PJ = to_iso3(uj->parent_to_joint_origin_transform);
     if (j.type != JointType::kFixed) j.axis = Vec3(uj->axis.x, uj->axis.y, uj->axis.z);
     if (uj->limits) {
@@ -330,7 +337,8 @@ std::string ball_name(const RawModel& m, const RawJoint& a, const RawJoint& b, c
     return u == std::string::npos ? n : n.substr(0, u);
   };
   std::string name = stem(a.name);
-  const bool shared = !name.empty() && name != a.name && stem(b.name) == name && stem(c.name) == name;
+  const bool shared =
+      !name.empty() && name != a.name && stem(b.name) == name && stem(c.name) == name;
   if (!shared) name = a.name + "_ball";
   for (const RawJoint& j : m.joints)
     if (!j.removed && j.name == name) name += "_ball";
@@ -366,7 +374,8 @@ void merge_ball_joints(RawModel& m) {
     // origins), so that swing moves the bone and twist turns it about itself.
     const RawLink& child = m.links[static_cast<std::size_t>(c.child)];
     Vec3 bone = Vec3::Zero();
-    for (const int cj : child.child_joints) bone += m.joints[static_cast<std::size_t>(cj)].X_PJ.translation();
+    for (const int cj : child.child_joints)
+      bone += m.joints[static_cast<std::size_t>(cj)].X_PJ.translation();
     int twist = 2;
     if (bone.norm() > 1e-9) {
       double best = -1.0;
@@ -420,7 +429,8 @@ void merge_ball_joints(RawModel& m) {
 Model build(const RawModel& m, const std::string& source, const UrdfOptions& options) {
   Model::Builder builder(m.name, source);
   std::vector<int> index(m.links.size(), -1);  // raw link -> model link
-  index[static_cast<std::size_t>(m.root)] = builder.add_root(m.links[static_cast<std::size_t>(m.root)].name, options.base_pose);
+  index[static_cast<std::size_t>(m.root)] =
+      builder.add_root(m.links[static_cast<std::size_t>(m.root)].name, options.base_pose);
   // Depth first, children in document order.
   std::vector<int> stack;
   const auto push_children = [&](int raw_link) {

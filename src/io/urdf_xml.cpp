@@ -1,6 +1,7 @@
 #include "urdf_xml.hpp"
 
 #include <algorithm>
+#include <cctype>
 #include <charconv>
 #include <cmath>
 #include <fstream>
@@ -143,7 +144,8 @@ class Parser {
         const bool hex = ref[1] == 'x' || ref[1] == 'X';
         const std::string_view digits = ref.substr(hex ? 2 : 1);
         unsigned long cp = 0;
-        const auto r = std::from_chars(digits.data(), digits.data() + digits.size(), cp, hex ? 16 : 10);
+        const auto r =
+            std::from_chars(digits.data(), digits.data() + digits.size(), cp, hex ? 16 : 10);
         if (digits.empty() || r.ec != std::errc() || r.ptr != digits.data() + digits.size() ||
             cp == 0 || cp > 0x10FFFF)
           fail(i, "bad numeric character reference '&" + std::string(ref) + ";'");
@@ -194,7 +196,8 @@ class Parser {
         ++pos_;
         break;
       }
-      if (pos_ == before) fail(pos_, "expected white space before an attribute in <" + e.name + ">");
+      if (pos_ == before)
+        fail(pos_, "expected white space before an attribute in <" + e.name + ">");
       XmlAttribute a;
       a.name = parse_name();
       skip_space();
@@ -221,8 +224,8 @@ class Parser {
         const std::size_t name_at = pos_;
         const std::string close = parse_name();
         if (close != e.name)
-          fail(name_at, "</" + close + "> closes <" + e.name + "> opened at line " +
-                            std::to_string(e.line));
+          fail(name_at,
+               "</" + close + "> closes <" + e.name + "> opened at line " + std::to_string(e.line));
         skip_space();
         if (at_end() || s_[pos_] != '>') fail(pos_, "expected '>'");
         ++pos_;
@@ -286,10 +289,9 @@ std::string XmlReader::where(const XmlElement& e) const {
 const std::string& XmlReader::required(const XmlElement& e, const char* attr,
                                        const std::string& context) const {
   const std::string* v = e.attribute(attr);
-  AGP_DEMAND(v != nullptr, where(e) << context << ": <" << e.name << "> has no '" << attr
-                                    << "' attribute");
-  AGP_DEMAND(!v->empty(), where(e) << context << ": <" << e.name << " " << attr
-                                   << "> is empty");
+  AGP_DEMAND(v != nullptr,
+             where(e) << context << ": <" << e.name << "> has no '" << attr << "' attribute");
+  AGP_DEMAND(!v->empty(), where(e) << context << ": <" << e.name << " " << attr << "> is empty");
   return *v;
 }
 
@@ -297,8 +299,8 @@ double XmlReader::number(const XmlElement& e, const char* attr, const std::strin
                          bool is_required, double fallback) const {
   const std::string* v = e.attribute(attr);
   if (v == nullptr) {
-    AGP_DEMAND(!is_required, where(e) << context << ": <" << e.name << "> has no '" << attr
-                                      << "' attribute");
+    AGP_DEMAND(!is_required,
+               where(e) << context << ": <" << e.name << "> has no '" << attr << "' attribute");
     return fallback;
   }
   double x = 0.0;
@@ -334,10 +336,10 @@ Iso3 XmlReader::origin(const XmlElement& e, const std::string& context) const {
   const XmlElement& o = *origins[0];
   const Vec3 xyz = vec3(o, "xyz", context, Vec3::Zero());
   const Vec3 rpy = vec3(o, "rpy", context, Vec3::Zero());
-  X.linear() = (Eigen::AngleAxisd(rpy.z(), Vec3::UnitZ()) *
-                Eigen::AngleAxisd(rpy.y(), Vec3::UnitY()) *
-                Eigen::AngleAxisd(rpy.x(), Vec3::UnitX()))
-                   .toRotationMatrix();
+  X.linear() =
+      (Eigen::AngleAxisd(rpy.z(), Vec3::UnitZ()) * Eigen::AngleAxisd(rpy.y(), Vec3::UnitY()) *
+       Eigen::AngleAxisd(rpy.x(), Vec3::UnitX()))
+          .toRotationMatrix();
   X.translation() = xyz;
   return X;
 }

@@ -48,7 +48,8 @@ class XmlReader {
   std::string where(const XmlElement& e) const;
 
   // Required string attribute (non-empty).
-  const std::string& required(const XmlElement& e, const char* attr, const std::string& context) const;
+  const std::string& required(const XmlElement& e, const char* attr,
+                              const std::string& context) const;
   // A finite double; `fallback` when the attribute is absent and not required.
   double number(const XmlElement& e, const char* attr, const std::string& context, bool required,
                 double fallback = 0.0) const;

@@ -36,16 +36,17 @@ void Clip::push_back(double t, const Vec3& p, const Quat& q) {
 }
 
 void Clip::validate() const {
-  const std::string name = source.empty() ? std::string("clip") : source;
-  AGP_DEMAND(std::isfinite(fps) && fps > 0.0, name << ": fps must be positive, got " << fps);
+  // Named only when a check fails: validate() runs on every segmentation and must not allocate.
+  const auto name = [this] { return source.empty() ? std::string("clip") : source; };
+  AGP_DEMAND(std::isfinite(fps) && fps > 0.0, name() << ": fps must be positive, got " << fps);
   AGP_DEMAND(time.size() == p_WE.size() && q_WE.size() == p_WE.size(),
-             name << ": " << time.size() << " times, " << p_WE.size() << " positions and "
+             name() << ": " << time.size() << " times, " << p_WE.size() << " positions and "
                   << q_WE.size() << " orientations");
   for (std::size_t k = 0; k < p_WE.size(); ++k) {
     AGP_DEMAND(std::isfinite(time[k]) && p_WE[k].allFinite() && q_WE[k].coeffs().allFinite(),
-               name << ": frame " << k << " is not finite");
+               name() << ": frame " << k << " is not finite");
     AGP_DEMAND(std::abs(q_WE[k].squaredNorm() - 1.0) < 2e-6,
-               name << ": frame " << k << " has a quaternion of norm " << q_WE[k].norm());
+               name() << ": frame " << k << " has a quaternion of norm " << q_WE[k].norm());
   }
 }
 

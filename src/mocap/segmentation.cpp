@@ -395,6 +395,7 @@ void Segmenter::finish(const Clip& clip) {
 }
 
 const Segmentation& Segmenter::run(const Clip& clip) {
+  clip.validate();  // a boundary: non-finite or non-unit input is the caller's error, named
   compute_constraints(clip, params_, constraints_);
   type_runs();
   split_patterns(clip);

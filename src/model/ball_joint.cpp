@@ -127,7 +127,8 @@ void revolute_to_ball(const Model& revolute_model, ConfigView q_revolute, const 
                "revolute_to_ball: model '" << revolute_model.name() << "' has no joint '" << j.name
                                            << "' of the same type");
     const auto in = static_cast<std::size_t>(revolute_model.joint(*k).q_index);
-    for (int c = 0; c < j.nq; ++c) q_ball[out + static_cast<std::size_t>(c)] = q_revolute[in + static_cast<std::size_t>(c)];
+    for (int c = 0; c < j.nq; ++c)
+      q_ball[out + static_cast<std::size_t>(c)] = q_revolute[in + static_cast<std::size_t>(c)];
   }
 }
 
@@ -159,7 +160,8 @@ void ball_to_revolute(const Model& ball_model, ConfigView q_ball, const Model& r
                "ball_to_revolute: model '" << revolute_model.name() << "' has no joint '" << j.name
                                            << "' of the same type");
     const auto out = static_cast<std::size_t>(revolute_model.joint(*k).q_index);
-    for (int c = 0; c < j.nq; ++c) q_revolute[out + static_cast<std::size_t>(c)] = q_ball[in + static_cast<std::size_t>(c)];
+    for (int c = 0; c < j.nq; ++c)
+      q_revolute[out + static_cast<std::size_t>(c)] = q_ball[in + static_cast<std::size_t>(c)];
   }
 }
 

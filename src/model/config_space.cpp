@@ -25,7 +25,9 @@ inline void write_quat(const Quat& r, ConfigSpan q, int offset) {
   q[o + 3] = r.z();
 }
 
-inline double wrap_pi(double x) { return std::remainder(x, 2.0 * kPi); }
+inline double wrap_pi(double x) {
+  return std::remainder(x, 2.0 * kPi);
+}
 
 bool full_range(const BallLimits& b) {
   return b.swing1_lower <= -kPi && b.swing1_upper >= kPi && b.swing2_lower <= -kPi &&
@@ -58,7 +60,8 @@ Quat sample_ball(const BallLimits& b, Rng& rng) {
   if (full_range(b)) return haar_quaternion(rng);
   Vec3 st;
   for (int round = 0; round < ConfigSpace::kBallRejectionRounds; ++round) {
-    st = Vec3(rng.uniform(b.swing1_lower, b.swing1_upper), rng.uniform(b.swing2_lower, b.swing2_upper),
+    st = Vec3(rng.uniform(b.swing1_lower, b.swing1_upper),
+              rng.uniform(b.swing2_lower, b.swing2_upper),
               rng.uniform(b.twist_lower, b.twist_upper));
     const double r = std::hypot(st[0], st[1]);
     if (r > kPi) continue;
@@ -136,9 +139,9 @@ ConfigSpace::ConfigSpace(const Model& model, const Group& group) {
 }
 
 void ConfigSpace::set_weights(const std::vector<double>& weights) {
-  AGP_DEMAND(weights.size() == coords_.size(),
-             "distance weights: " << weights.size() << " given, the group has " << coords_.size()
-                                  << " joints");
+  AGP_DEMAND(weights.size() == coords_.size(), "distance weights: " << weights.size()
+                                                                    << " given, the group has "
+                                                                    << coords_.size() << " joints");
   for (std::size_t i = 0; i < weights.size(); ++i) {
     AGP_DEMAND(std::isfinite(weights[i]) && weights[i] > 0.0,
                "distance weight " << i << " must be positive and finite, got " << weights[i]);
@@ -228,7 +231,8 @@ void ConfigSpace::sample_gaussian(Rng& rng, ConfigView center, double sigma, Con
           q = (q0 * quat_exp(sigma * n)).normalized();
           inside = ball_within_limits(c.ball, q);
         }
-        if (!inside) q = from_swing_twist(c.ball, clamp_swing_twist(c.ball, swing_twist(c.ball, q)));
+        if (!inside)
+          q = from_swing_twist(c.ball, clamp_swing_twist(c.ball, swing_twist(c.ball, q)));
         write_quat(q, out, c.offset);
         break;
       }

@@ -5,6 +5,7 @@
 
 #include "agp/core/error.hpp"
 #include "agp/model/ball_joint.hpp"
+#include "agp/model/config_space.hpp"
 
 namespace agp {
 
@@ -34,9 +35,9 @@ void finish_group(const Model& model, Group& g) {
 }  // namespace
 
 void Group::to_full(const Model& model, ConfigView q_group, Eigen::Ref<VecX> q_full) const {
-  AGP_DEMAND(static_cast<int>(q_group.size()) == nq,
-             "group '" << name << "': configuration has " << q_group.size() << " values, needs "
-                       << nq);
+  AGP_DEMAND(static_cast<int>(q_group.size()) == nq, "group '" << name << "': configuration has "
+                                                               << q_group.size()
+                                                               << " values, needs " << nq);
   AGP_DEMAND(q_full.size() == model.nq() && fixed_posture.size() == model.nq(),
              "group '" << name << "': full configuration of size " << q_full.size()
                        << " or held posture of size " << fixed_posture.size() << " for model '"
@@ -101,8 +102,8 @@ void set_end_effector(const Model& model, Group& group, const std::string& link_
   const auto k = model.find_link(link_name);
   AGP_DEMAND(k.has_value(), "group '" << group.name << "': end-effector link '" << link_name
                                       << "' is not a link of model '" << model.name() << "'");
-  AGP_DEMAND(X_LT.matrix().allFinite(), "group '" << group.name << "': tool frame of '"
-                                                  << link_name << "' is not finite");
+  AGP_DEMAND(X_LT.matrix().allFinite(),
+             "group '" << group.name << "': tool frame of '" << link_name << "' is not finite");
   group.end_effector.link = *k;
   group.end_effector.X_LT = X_LT;
   group.end_effector.name = name.empty() ? link_name : name;
@@ -114,11 +115,11 @@ void set_fixed_posture(const Model& model, Group& group,
   for (const auto& [name, v] : values) {
     const int k = joint_link(model, name, group.name);
     const Joint& j = model.joint(k);
-    AGP_DEMAND(j.nq > 0, "group '" << group.name << "': joint '" << name
-                                   << "' is fixed and takes no value");
+    AGP_DEMAND(j.nq > 0,
+               "group '" << group.name << "': joint '" << name << "' is fixed and takes no value");
     for (const double x : v)
-      AGP_DEMAND(std::isfinite(x), "group '" << group.name << "': joint '" << name
-                                             << "' value is not finite: " << x);
+      AGP_DEMAND(std::isfinite(x),
+                 "group '" << group.name << "': joint '" << name << "' value is not finite: " << x);
     const bool merged_component = j.type == JointType::kBall && name != j.name;
     if (j.nq == 1) {
       AGP_DEMAND(v.size() == 1, "group '" << group.name << "': joint '" << name
@@ -128,8 +129,9 @@ void set_fixed_posture(const Model& model, Group& group,
                            << " outside its limits [" << j.lower << ", " << j.upper << "]");
       group.fixed_posture[j.q_index] = v[0];
     } else if (merged_component) {
-      AGP_DEMAND(v.size() == 1, "group '" << group.name << "': joint '" << name << "' (part of ball joint '"
-                                          << j.name << "') takes 1 value, got " << v.size());
+      AGP_DEMAND(v.size() == 1, "group '" << group.name << "': joint '" << name
+                                          << "' (part of ball joint '" << j.name
+                                          << "') takes 1 value, got " << v.size());
       const auto it = std::find(j.merged_from.begin(), j.merged_from.end(), name);
       AGP_ASSERT(it != j.merged_from.end(), "merged name not in merged_from");
       const auto c = static_cast<int>(it - j.merged_from.begin());
@@ -152,9 +154,13 @@ void set_fixed_posture(const Model& model, Group& group,
       AGP_DEMAND(v.size() == 4, "group '" << group.name << "': ball joint '" << name
                                           << "' takes 4 values (w x y z), got " << v.size());
       Quat q(v[0], v[1], v[2], v[3]);
-      AGP_DEMAND(q.norm() > 1e-9, "group '" << group.name << "': ball joint '" << name
-                                            << "' quaternion is zero");
+      AGP_DEMAND(q.norm() > 1e-9,
+                 "group '" << group.name << "': ball joint '" << name << "' quaternion is zero");
       q.normalize();
+      AGP_DEMAND(ball_within_limits(j.ball, q, 1e-9),
+                 "group '" << group.name << "': ball joint '" << name << "' rotation (w x y z = "
+                           << q.w() << " " << q.x() << " " << q.y() << " " << q.z()
+                           << ") is outside its swing-twist limits");
       for (int c = 0; c < 4; ++c) group.fixed_posture[j.q_index + c] = q.coeffs()[(c + 3) % 4];
     }
   }

@@ -19,7 +19,8 @@ void IkSettings::validate() const {
              "ik: rotation_tolerance must be > 0, got " << rotation_tolerance);
   AGP_DEMAND(std::isfinite(rotation_weight) && rotation_weight >= 0.0,
              "ik: rotation_weight must be >= 0, got " << rotation_weight);
-  AGP_DEMAND(std::isfinite(max_step) && max_step > 0.0, "ik: max_step must be > 0, got " << max_step);
+  AGP_DEMAND(std::isfinite(max_step) && max_step > 0.0,
+             "ik: max_step must be > 0, got " << max_step);
 }
 
 namespace {
@@ -75,7 +76,9 @@ IkResult solve_ik(const Model& model, const Group& group, const ConfigSpace& spa
       v += c.type == JointType::kBall ? 3 : 1;
     }
   }
-  const auto span = [](VecX& v) { return ConfigSpan(v.data(), static_cast<std::size_t>(v.size())); };
+  const auto span = [](VecX& v) {
+    return ConfigSpan(v.data(), static_cast<std::size_t>(v.size()));
+  };
 
   IkResult result;
   double best_cost = std::numeric_limits<double>::infinity();
@@ -132,7 +135,8 @@ IkResult solve_ik(const Model& model, const Group& group, const ConfigSpace& spa
           bool locked = false;
           for (const Bounded& b : bounded) {
             const double x = q[b.offset];
-            if ((x <= b.lower + 1e-12 && dq[b.v] < 0.0) || (x >= b.upper - 1e-12 && dq[b.v] > 0.0)) {
+            if ((x <= b.lower + 1e-12 && dq[b.v] < 0.0) ||
+                (x >= b.upper - 1e-12 && dq[b.v] > 0.0)) {
               if (A.col(b.v).squaredNorm() > 0.0) {
                 A.col(b.v).setZero();
                 locked = true;
@@ -144,9 +148,11 @@ IkResult solve_ik(const Model& model, const Group& group, const ConfigSpace& spa
         const double n = dq.norm();
         if (n > settings.max_step) dq *= settings.max_step / n;
         trial = q;
-        space.integrate(span(trial), std::span<const double>(dq.data(), static_cast<std::size_t>(dq.size())));
+        space.integrate(span(trial),
+                        std::span<const double>(dq.data(), static_cast<std::size_t>(dq.size())));
         space.enforce_limits(span(trial));
-        const PoseError te = pose_error(X_WT_target, end_effector_pose(model, group, span(trial), data));
+        const PoseError te =
+            pose_error(X_WT_target, end_effector_pose(model, group, span(trial), data));
         const double tc = weighted_norm(te, w);
         if (tc < cost) {
           lambda = std::max(lambda * 0.1, 1e-6);

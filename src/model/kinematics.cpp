@@ -50,7 +50,8 @@ inline void link_in_parent(const Joint& j, const double* q, Iso3& X_PL) {
       return;
     case JointType::kPrismatic:
       X_PL.linear() = j.X_PJ.linear();
-      X_PL.translation().noalias() = j.X_PJ.translation() + j.X_PJ.linear() * (j.axis * q[j.q_index]);
+      X_PL.translation().noalias() =
+          j.X_PJ.translation() + j.X_PJ.linear() * (j.axis * q[j.q_index]);
       return;
     case JointType::kBall:
       X_PL.linear().noalias() = j.X_PJ.linear() * ball_quaternion(q + j.q_index).toRotationMatrix();
@@ -69,7 +70,8 @@ inline void compose(const Iso3& X_WP, const Iso3& X_PL, Iso3& X_WL) {
 // human model): a revolute joint about +-x, +-y or +-z only mixes two columns of the joint
 // frame's rotation, and an origin without rotation needs no matrix product at all.
 inline void update_link(const Joint& j, const double* q, const Iso3& X_WP, Iso3& X_PL, Iso3& X_WL) {
-  const bool axis_aligned = (j.type == JointType::kRevolute || j.type == JointType::kContinuous) && j.axis_code != 0;
+  const bool axis_aligned =
+      (j.type == JointType::kRevolute || j.type == JointType::kContinuous) && j.axis_code != 0;
   if (axis_aligned) {
     const double angle = q[j.q_index];
     const double c = std::cos(angle);
@@ -116,9 +118,10 @@ inline void update_link(const Joint& j, const double* q, const Iso3& X_WP, Iso3&
 Iso3 joint_transform(const Joint& joint, ConfigView q_full) {
   Iso3 X = Iso3::Identity();
   if (joint.nq > 0) {
-    AGP_DEMAND(joint.q_index >= 0 && static_cast<std::size_t>(joint.q_index + joint.nq) <= q_full.size(),
-               "joint '" << joint.name << "': configuration of size " << q_full.size()
-                         << " has no coordinates at " << joint.q_index);
+    AGP_DEMAND(
+        joint.q_index >= 0 && static_cast<std::size_t>(joint.q_index + joint.nq) <= q_full.size(),
+        "joint '" << joint.name << "': configuration of size " << q_full.size()
+                  << " has no coordinates at " << joint.q_index);
   }
   switch (joint.type) {
     case JointType::kFixed:
@@ -141,7 +144,8 @@ void forward_kinematics(const Model& model, ConfigView q, Data& data) {
   AGP_DEMAND(static_cast<int>(q.size()) == model.nq(),
              "forward_kinematics: configuration has " << q.size() << " values, model '"
                                                       << model.name() << "' needs " << model.nq());
-  AGP_DEBUG_ASSERT(static_cast<int>(data.X_WL.size()) == model.num_links(), "Data of another model");
+  AGP_DEBUG_ASSERT(static_cast<int>(data.X_WL.size()) == model.num_links(),
+                   "Data of another model");
   const int n = model.num_links();
   const auto& joints = model.joints();
   data.X_PL[0] = joints[0].X_PJ;
@@ -149,7 +153,8 @@ void forward_kinematics(const Model& model, ConfigView q, Data& data) {
   for (int k = 1; k < n; ++k) {
     const auto ku = static_cast<std::size_t>(k);
     const Joint& j = joints[ku];
-    update_link(j, q.data(), data.X_WL[static_cast<std::size_t>(j.parent_link)], data.X_PL[ku], data.X_WL[ku]);
+    update_link(j, q.data(), data.X_WL[static_cast<std::size_t>(j.parent_link)], data.X_PL[ku],
+                data.X_WL[ku]);
   }
 }
 
@@ -167,15 +172,16 @@ void forward_kinematics(const Model& model, std::span<const int> links, ConfigVi
       data.X_WL[0] = j.X_PJ;
       continue;
     }
-    update_link(j, q.data(), data.X_WL[static_cast<std::size_t>(j.parent_link)], data.X_PL[ku], data.X_WL[ku]);
+    update_link(j, q.data(), data.X_WL[static_cast<std::size_t>(j.parent_link)], data.X_PL[ku],
+                data.X_WL[ku]);
   }
 }
 
 void group_forward_kinematics(const Model& model, const Group& group, ConfigView q_group,
                               Data& data) {
   group.to_full(model, q_group, data.q_full);
-  forward_kinematics(model, ConfigView(data.q_full.data(), static_cast<std::size_t>(data.q_full.size())),
-                     data);
+  forward_kinematics(
+      model, ConfigView(data.q_full.data(), static_cast<std::size_t>(data.q_full.size())), data);
 }
 
 Iso3 end_effector_pose(const Model& model, const Group& group, ConfigView q_group, Data& data) {
@@ -189,9 +195,9 @@ void end_effector_jacobian(const Model& model, const Group& group, const Data& d
                            Eigen::Ref<Jacobian6X> J) {
   const int ee = group.end_effector.link;
   AGP_DEMAND(ee >= 0 && ee < model.num_links(), "group '" << group.name << "' has no end effector");
-  AGP_DEMAND(J.cols() == group.nv, "end_effector_jacobian: J has " << J.cols()
-                                                                   << " columns, group '" << group.name
-                                                                   << "' has nv = " << group.nv);
+  AGP_DEMAND(J.cols() == group.nv, "end_effector_jacobian: J has "
+                                       << J.cols() << " columns, group '" << group.name
+                                       << "' has nv = " << group.nv);
   J.setZero();
   const Iso3 X_WT = data.X_WL[static_cast<std::size_t>(ee)] * group.end_effector.X_LT;
   const Vec3 p_WT = X_WT.translation();

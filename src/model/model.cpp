@@ -12,16 +12,23 @@ namespace {
 
 const char* type_name(JointType t) {
   switch (t) {
-    case JointType::kFixed: return "fixed";
-    case JointType::kRevolute: return "revolute";
-    case JointType::kContinuous: return "continuous";
-    case JointType::kPrismatic: return "prismatic";
-    case JointType::kBall: return "ball";
+    case JointType::kFixed:
+      return "fixed";
+    case JointType::kRevolute:
+      return "revolute";
+    case JointType::kContinuous:
+      return "continuous";
+    case JointType::kPrismatic:
+      return "prismatic";
+    case JointType::kBall:
+      return "ball";
   }
   return "?";
 }
 
-bool finite_pose(const Iso3& X) { return X.matrix().allFinite(); }
+bool finite_pose(const Iso3& X) {
+  return X.matrix().allFinite();
+}
 
 // A pose is usable when its rotation is orthonormal and right-handed (a loader's RPY always is;
 // a hand-built one might not be).
@@ -139,12 +146,12 @@ int Model::Builder::add_root(const std::string& link_name, const Iso3& X_WRoot) 
 
 int Model::Builder::add_link(const std::string& link_name, int parent_link, Joint joint) {
   const int k = static_cast<int>(m_.links_.size());
-  AGP_DEMAND(k > 0, "model '" << m_.name_ << "': add the root link before link '" << link_name
-                              << "'");
-  AGP_DEMAND(!link_name.empty(), "model '" << m_.name_ << "': empty link name (joint '"
-                                           << joint.name << "')");
-  AGP_DEMAND(!joint.name.empty(), "model '" << m_.name_ << "': link '" << link_name
-                                            << "' has a joint without a name");
+  AGP_DEMAND(k > 0,
+             "model '" << m_.name_ << "': add the root link before link '" << link_name << "'");
+  AGP_DEMAND(!link_name.empty(),
+             "model '" << m_.name_ << "': empty link name (joint '" << joint.name << "')");
+  AGP_DEMAND(!joint.name.empty(),
+             "model '" << m_.name_ << "': link '" << link_name << "' has a joint without a name");
   AGP_DEMAND(parent_link >= 0 && parent_link < k,
              "model '" << m_.name_ << "': joint '" << joint.name << "': parent link index "
                        << parent_link << " is not an existing link (0.." << k - 1 << ")");
@@ -162,8 +169,8 @@ int Model::Builder::add_link(const std::string& link_name, int parent_link, Join
     case JointType::kPrismatic:
     case JointType::kContinuous: {
       joint.nq = joint.nv = 1;
-      AGP_DEMAND(joint.axis.allFinite(), "joint '" << jn << "': axis is not finite: ("
-                                                   << joint.axis.transpose() << ")");
+      AGP_DEMAND(joint.axis.allFinite(),
+                 "joint '" << jn << "': axis is not finite: (" << joint.axis.transpose() << ")");
       const double n = joint.axis.norm();
       AGP_DEMAND(n > 1e-9, "joint '" << jn << "': axis is zero");
       joint.axis /= n;
@@ -189,9 +196,9 @@ int Model::Builder::add_link(const std::string& link_name, int parent_link, Join
                                 << joint.merged_axes.size() << " merged axes");
       break;
   }
-  AGP_DEMAND(std::isfinite(joint.velocity_limit) && joint.velocity_limit >= 0.0,
-             "joint '" << jn << "': velocity limit must be finite and >= 0, got "
-                       << joint.velocity_limit);
+  AGP_DEMAND(
+      std::isfinite(joint.velocity_limit) && joint.velocity_limit >= 0.0,
+      "joint '" << jn << "': velocity limit must be finite and >= 0, got " << joint.velocity_limit);
   Link link;
   link.name = link_name;
   link.parent_joint = k;
@@ -202,9 +209,9 @@ int Model::Builder::add_link(const std::string& link_name, int parent_link, Join
 }
 
 void Model::Builder::add_geometry(int link, const Geometry& g) {
-  AGP_DEMAND(link >= 0 && link < static_cast<int>(m_.links_.size()),
-             "model '" << m_.name_ << "': geometry for link index " << link
-                       << " which does not exist");
+  AGP_DEMAND(
+      link >= 0 && link < static_cast<int>(m_.links_.size()),
+      "model '" << m_.name_ << "': geometry for link index " << link << " which does not exist");
   const std::string& ln = m_.links_[static_cast<std::size_t>(link)].name;
   AGP_DEMAND(finite_pose(g.X_LG) && rigid_pose(g.X_LG),
              "link '" << ln << "': collision origin must be a finite rigid transform");
@@ -215,19 +222,21 @@ void Model::Builder::add_geometry(int link, const Geometry& g) {
                           << g.size.transpose() << ")");
       break;
     case GeometryType::kSphere:
-      AGP_DEMAND(std::isfinite(g.radius) && g.radius > 0.0,
-                 "link '" << ln << "': sphere radius must be positive and finite, got "
-                          << g.radius);
+      AGP_DEMAND(
+          std::isfinite(g.radius) && g.radius > 0.0,
+          "link '" << ln << "': sphere radius must be positive and finite, got " << g.radius);
       break;
     case GeometryType::kCylinder:
     case GeometryType::kCapsule:
       AGP_DEMAND(std::isfinite(g.radius) && g.radius > 0.0,
-                 "link '" << ln << "': " << (g.type == GeometryType::kCylinder ? "cylinder" : "capsule")
+                 "link '" << ln
+                          << "': " << (g.type == GeometryType::kCylinder ? "cylinder" : "capsule")
                           << " radius must be positive and finite, got " << g.radius);
       // A capsule of length 0 is a sphere and still well defined; a cylinder is not.
       AGP_DEMAND(std::isfinite(g.length) &&
                      (g.length > 0.0 || (g.type == GeometryType::kCapsule && g.length == 0.0)),
-                 "link '" << ln << "': " << (g.type == GeometryType::kCylinder ? "cylinder" : "capsule")
+                 "link '" << ln
+                          << "': " << (g.type == GeometryType::kCylinder ? "cylinder" : "capsule")
                           << " length must be positive and finite, got " << g.length);
       break;
   }
@@ -270,9 +279,9 @@ Model Model::Builder::finalize() && {
   auto check_unique = [this](std::vector<std::pair<std::string, int>>& index, const char* what) {
     std::sort(index.begin(), index.end());
     for (std::size_t i = 1; i < index.size(); ++i) {
-      AGP_DEMAND(index[i].first != index[i - 1].first,
-                 "model '" << m_.name_ << "': " << what << " name '" << index[i].first
-                           << "' used twice");
+      AGP_DEMAND(index[i].first != index[i - 1].first, "model '" << m_.name_ << "': " << what
+                                                                 << " name '" << index[i].first
+                                                                 << "' used twice");
     }
   };
   check_unique(m_.link_index_, "link");

@@ -26,7 +26,11 @@ namespace {
 class ArmSphereChecker {
  public:
   ArmSphereChecker(const Model& model, const Group& group, double resolution = 0.02)
-      : model_(model), group_(group), space_(model, group), data_(model), resolution_(resolution),
+      : model_(model),
+        group_(group),
+        space_(model, group),
+        data_(model),
+        resolution_(resolution),
         scratch_(static_cast<std::size_t>(group.nq)) {}
 
   void set_environment(const Environment& env) {
@@ -79,7 +83,8 @@ struct ToyTask {
 };
 
 VecX arm_config(double yaw, double pitch, double elbow, double wrist) {
-  const Quat r = Quat(Eigen::AngleAxisd(yaw, Vec3::UnitZ())) * Quat(Eigen::AngleAxisd(pitch, Vec3::UnitY()));
+  const Quat r =
+      Quat(Eigen::AngleAxisd(yaw, Vec3::UnitZ())) * Quat(Eigen::AngleAxisd(pitch, Vec3::UnitY()));
   VecX q(6);
   q << r.w(), r.x(), r.y(), r.z(), elbow, wrist;
   return q;
@@ -121,8 +126,9 @@ class AgpPlannerTest : public ::testing::Test {
     for (int attempt = 0; attempt < 100; ++attempt) {
       t.start = arm_config(start_yaw + rng.uniform(-0.05, 0.05), 1.0 + rng.uniform(-0.05, 0.05),
                            0.6, 0.0);
-      t.goal = arm_config(goal_yaw + rng.uniform(-0.05, 0.05), goal_pitch + rng.uniform(-0.05, 0.05),
-                          goal_elbow + rng.uniform(-0.05, 0.05), 0.0);
+      t.goal =
+          arm_config(goal_yaw + rng.uniform(-0.05, 0.05), goal_pitch + rng.uniform(-0.05, 0.05),
+                     goal_elbow + rng.uniform(-0.05, 0.05), 0.0);
       if (space.within_limits(view(t.start)) && space.within_limits(view(t.goal)) &&
           checker.is_valid(view(t.start)) && checker.is_valid(view(t.goal)))
         return t;
@@ -163,9 +169,9 @@ TEST_F(AgpPlannerTest, SequenceReusesExamplesAndTheDatabaseStaysConcise) {
     }
     (r.guided() ? guided : scratch)++;
     // The rule, checked against the result.
-    EXPECT_EQ(r.decision, insertion_decision(true, r.example, r.db_entries - (r.inserted() ? 1 : 0),
-                                             true, agp.settings().comparison,
-                                             agp.settings().conciseness));
+    EXPECT_EQ(r.decision,
+              insertion_decision(true, r.example, r.db_entries - (r.inserted() ? 1 : 0), true,
+                                 agp.settings().comparison, agp.settings().conciseness));
     // The extraction ran on the raw path and its chain is collision-free (validation step).
     const Path& raw = r.plan.raw_path;
     std::vector<std::size_t> chain = {0};
@@ -277,8 +283,8 @@ TEST_F(AgpPlannerTest, BadQueriesAnswerAStatusAndStoreNothing) {
 }
 
 TEST_F(AgpPlannerTest, DatabaseFailuresDoNotFailTheQuery) {
-  const auto dir = std::filesystem::temp_directory_path() /
-                   ("agp_planner_test_" + std::to_string(::getpid()));
+  const auto dir =
+      std::filesystem::temp_directory_path() / ("agp_planner_test_" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
   const std::string file = (dir / "tasks.db").string();
   std::filesystem::remove(file);

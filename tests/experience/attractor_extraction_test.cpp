@@ -70,7 +70,8 @@ std::vector<Vec3> polyline(const std::vector<Vec3>& vertices, int points_per_seg
 
 TEST(AttractorExtraction, FindsTheCornersOfAPolylinePath) {
   // A zig-zag in 3D, 12 points a segment: corners at waypoints 12, 24, 36.
-  const std::vector<Vec3> v = {{0, 0, 0}, {0.6, 0, 0}, {0.6, 0.5, 0.1}, {0.1, 0.5, 0.5}, {0.1, 0, 0.9}};
+  const std::vector<Vec3> v = {
+      {0, 0, 0}, {0.6, 0, 0}, {0.6, 0.5, 0.1}, {0.1, 0.5, 0.5}, {0.1, 0, 0.9}};
   const std::vector<Vec3> pts = polyline(v, 12);
   const Path path = path_of(pts);
   SphereWorld free_world;
@@ -88,7 +89,8 @@ TEST(AttractorExtraction, FindsTheCornersOfAPolylinePath) {
   const std::vector<double> q = a.configurations(path);
   ASSERT_EQ(q.size(), 9u);
   for (std::size_t c = 0; c < 3; ++c)
-    for (int j = 0; j < 3; ++j) EXPECT_EQ(q[c * 3 + static_cast<std::size_t>(j)], pts[a.indices[c]][j]);
+    for (int j = 0; j < 3; ++j)
+      EXPECT_EQ(q[c * 3 + static_cast<std::size_t>(j)], pts[a.indices[c]][j]);
   // Validation checks the chain c_1, a_1..a_3, c_n: four segments.
   EXPECT_EQ(a.segment_checks, 4u);
   EXPECT_EQ(free_world.motion_calls, 4u);
@@ -120,8 +122,8 @@ TEST(AttractorExtraction, ValidationInsertsMiddlePointsByPathIndex) {
   EXPECT_EQ(refused, 0);
   // Odd spans: the middle is i + (j - i) / 2.
   chain = {3, 10};
-  insert_validation_attractors(chain, [](std::size_t i, std::size_t j) { return j - i <= 2; },
-                               &refused, &checks);
+  insert_validation_attractors(
+      chain, [](std::size_t i, std::size_t j) { return j - i <= 2; }, &refused, &checks);
   // [3, 10] -> 6; [3, 6] -> 4; [6, 10] -> 8.
   EXPECT_EQ(chain, (std::vector<std::size_t>{3, 4, 6, 8, 10}));
 }
@@ -140,7 +142,8 @@ TEST(AttractorExtraction, ValidationMakesEverySegmentAroundAnObstacleCollisionFr
     pts.emplace_back(1.2 * std::cos(t), 1.2 * std::sin(t), 0.0);
   }
   const Path path = path_of(pts);
-  for (std::size_t i = 0; i + 1 < pts.size(); ++i) ASSERT_TRUE(w.is_motion_valid(path[i], path[i + 1]));
+  for (std::size_t i = 0; i + 1 < pts.size(); ++i)
+    ASSERT_TRUE(w.is_motion_valid(path[i], path[i + 1]));
 
   AttractorExtractionSettings s;
   s.line_tracking.threshold = 0.5;  // no LineTracking corner on this arc

@@ -85,7 +85,8 @@ inline VecX perturbed_arm_config(Rng& rng, const VecX& centre, double sigma) {
 inline LocalObstacles random_obstacles(Rng& rng, int max_per_frame) {
   LocalObstacles o;
   for (auto* list : {&o.init, &o.goal}) {
-    const auto n = static_cast<int>(rng.uniform_index(static_cast<std::uint64_t>(max_per_frame) + 1));
+    const auto n =
+        static_cast<int>(rng.uniform_index(static_cast<std::uint64_t>(max_per_frame) + 1));
     for (int i = 0; i < n; ++i) {
       std::string name = "o";
       name += std::to_string(i);

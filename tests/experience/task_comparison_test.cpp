@@ -20,8 +20,9 @@ struct EuclideanSpace {
   int nq() const { return n; }
   double distance(ConfigView a, ConfigView b) const {
     double s = 0.0;
-    for (int i = 0; i < n; ++i) s += (a[static_cast<std::size_t>(i)] - b[static_cast<std::size_t>(i)]) *
-                                     (a[static_cast<std::size_t>(i)] - b[static_cast<std::size_t>(i)]);
+    for (int i = 0; i < n; ++i)
+      s += (a[static_cast<std::size_t>(i)] - b[static_cast<std::size_t>(i)]) *
+           (a[static_cast<std::size_t>(i)] - b[static_cast<std::size_t>(i)]);
     return std::sqrt(s);
   }
 };
@@ -74,9 +75,12 @@ struct Figure22 : ::testing::Test {
   ObstacleFrameSettings frames;  // defaults: tool position, 0.5 m
   TaskComparisonSettings cmp;    // defaults
   EuclideanSpace space;
-  Figure22Task query{vec2(0.0, 0.0), vec2(1.0, 0.0), {0, 0, 1}, {0, 0.8, 1.3}, {0.3, 0, 1}, {3, 0, 1}};
-  Figure22Task task1{vec2(0.05, 0.0), vec2(1.05, 0.0), {0, 0, 1}, {0, 0.8, 1.3}, {0, 0.3, 1}, {-3, 1, 1}};
-  Figure22Task task2{vec2(0.3, 0.0), vec2(1.3, 0.0), {0.02, 0, 1}, {0.02, 0.8, 1.3}, {0.32, 0.02, 1}, {0, 4, 1}};
+  Figure22Task query{vec2(0.0, 0.0), vec2(1.0, 0.0), {0, 0, 1},
+                     {0, 0.8, 1.3},  {0.3, 0, 1},    {3, 0, 1}};
+  Figure22Task task1{vec2(0.05, 0.0), vec2(1.05, 0.0), {0, 0, 1},
+                     {0, 0.8, 1.3},   {0, 0.3, 1},     {-3, 1, 1}};
+  Figure22Task task2{vec2(0.3, 0.0),   vec2(1.3, 0.0),  {0.02, 0, 1},
+                     {0.02, 0.8, 1.3}, {0.32, 0.02, 1}, {0, 4, 1}};
 };
 
 TEST_F(Figure22, ObstacleBOutOfRangeIsIgnoredAndTask2IsChosen) {

@@ -316,7 +316,8 @@ TEST_F(TaskDatabaseTest, DatabaseOfAnotherModelOrGroupIsRefused) {
   const Group other_group = make_arm_group(other);
   const ModelSignature other_sig = model_signature(other, other_group);
   EXPECT_NE(other_sig.hash, signature.hash);
-  std::string e = error_of([&] { TaskDatabase db(file, ConfigSpace(other, other_group), other_sig); });
+  std::string e =
+      error_of([&] { TaskDatabase db(file, ConfigSpace(other, other_group), other_sig); });
   EXPECT_NE(e.find("was made for model 'toy_arm', group 'arm'"), std::string::npos) << e;
   EXPECT_NE(e.find(signature.hash_hex()), std::string::npos) << e;
   EXPECT_NE(e.find(file), std::string::npos) << e;
@@ -405,7 +406,8 @@ TEST_F(TaskDatabaseTest, CorruptRowsAndFilesAreReportedNotLoaded) {
   e = error_of([&] { TaskDatabase db(file, space, signature); });
   EXPECT_NE(e.find("task 2"), std::string::npos) << e;
   EXPECT_NE(e.find("JSON"), std::string::npos) << e;
-  raw_exec(file, "UPDATE tasks SET obstacles = '{\"init\": [], \"goal\": []}', nq = 5 WHERE id = 2");
+  raw_exec(file,
+           "UPDATE tasks SET obstacles = '{\"init\": [], \"goal\": []}', nq = 5 WHERE id = 2");
   e = error_of([&] { TaskDatabase db(file, space, signature); });
   EXPECT_NE(e.find("task 2: nq = 5"), std::string::npos) << e;
   raw_exec(file, "UPDATE tasks SET nq = 6 WHERE id = 2");

@@ -10,9 +10,9 @@
 
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <functional>
 #include <numbers>
-#include <filesystem>
 #include <string>
 
 #include "agp/core/error.hpp"
@@ -115,8 +115,8 @@ TEST(MoveIt, ShippedSceneNumbersAndMetadata) {
   EXPECT_TRUE(s.X_W_virtual.isApprox(Iso3::Identity()));
   // The ACM of scene0001: panda_hand row allows panda_leftfinger (j = 1), link4 (5), link5 (6)..
   ASSERT_FALSE(s.allowed_collisions.empty());
-  EXPECT_EQ(s.allowed_collisions.front(), std::make_pair(std::string("panda_hand"),
-                                                         std::string("panda_leftfinger")));
+  EXPECT_EQ(s.allowed_collisions.front(),
+            std::make_pair(std::string("panda_hand"), std::string("panda_leftfinger")));
 }
 
 TEST(MoveIt, ShippedRequests) {
@@ -192,7 +192,8 @@ TEST(MoveIt, BothConventionsAgree) {
   auto pose_text = [](const Iso3& X) {
     const Quat q(X.linear());
     char buf[256];
-    std::snprintf(buf, sizeof buf, "{position: [%.17g, %.17g, %.17g], orientation: [%.17g, %.17g, %.17g, %.17g]}",
+    std::snprintf(buf, sizeof buf,
+                  "{position: [%.17g, %.17g, %.17g], orientation: [%.17g, %.17g, %.17g, %.17g]}",
                   X.translation().x(), X.translation().y(), X.translation().z(), q.x(), q.y(),
                   q.z(), q.w());
     return std::string(buf);
@@ -272,15 +273,17 @@ TEST(MoveIt, SceneErrorsNameFileLineAndKey) {
               HasSubstr("expected a finite number"));
   EXPECT_THAT(scene_error(replace(kObject, "[0, 0, 0, 1]", "[0, 0, 0, x]")),
               HasSubstr("scene.yaml:9:"));
-  EXPECT_THAT(scene_error(replace(kObject, "    - id: o\n", "    - id: o\n      header: {frame_id: "
-                                                            "shelf}\n")),
+  EXPECT_THAT(scene_error(replace(kObject, "    - id: o\n",
+                                  "    - id: o\n      header: {frame_id: "
+                                  "shelf}\n")),
               HasSubstr("unknown frame 'shelf'"));
   EXPECT_THAT(scene_error(replace(kObject, "    - id: o\n", "    - id: o\n      meshes: [{}]\n")),
               HasSubstr("meshes are not supported"));
   EXPECT_THAT(scene_error(replace(kObject, "    - id: o\n", "    - id: o\n      operation: 1\n")),
               HasSubstr("only ADD"));
-  EXPECT_THAT(scene_error(replace(kObject, "        - position: [0, 0, 0]\n          orientation: "
-                                           "[0, 0, 0, 1]\n",
+  EXPECT_THAT(scene_error(replace(kObject,
+                                  "        - position: [0, 0, 0]\n          orientation: "
+                                  "[0, 0, 0, 1]\n",
                                   "        []\n")),
               HasSubstr("has 0 poses for 1 primitives"));
   EXPECT_THAT(scene_error(std::string(kObject) + "    - id: o\n"),
@@ -304,7 +307,8 @@ TEST(MoveIt, RequestErrors) {
       "  - joint_constraints:\n"
       "      - {joint_name: j1, position: 0.5}\n";
   EXPECT_EQ(parse_motion_plan_request(ok, "request.yaml").goal.at("j1"), 0.5);
-  EXPECT_THAT(request_error("group_name: arm\n"), HasSubstr("missing required key 'goal_constraints'"));
+  EXPECT_THAT(request_error("group_name: arm\n"),
+              HasSubstr("missing required key 'goal_constraints'"));
   EXPECT_THAT(request_error(ok + "  - joint_constraints: [{joint_name: j1, position: 0.1}]\n"),
               HasSubstr("exactly one joint-space goal"));
   EXPECT_THAT(request_error(ok + "      - {joint_name: j1, position: 0.7}\n"),

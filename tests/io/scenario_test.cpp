@@ -43,7 +43,9 @@ const std::string kScenarios = kSource + "/scenarios/";
 // Inline scenarios are "located" in tests/io/data so that their relative paths resolve there.
 const std::string kInline = kSource + "/tests/io/data/inline.yaml";
 
-ConfigView view(const VecX& q) { return {q.data(), static_cast<std::size_t>(q.size())}; }
+ConfigView view(const VecX& q) {
+  return {q.data(), static_cast<std::size_t>(q.size())};
+}
 
 std::string error_of(const std::function<void()>& f) {
   try {
@@ -171,8 +173,8 @@ TEST(Scenario, HumanoidBookshelfTasksAreValidAndSomeGoalsAreInsideTheShelf) {
     EXPECT_TRUE(lower || upper) << p_F.transpose();
     ++inside;
   }
-  EXPECT_GE(inside, 10);      // 4/5 of the goals on average
-  EXPECT_LT(inside, 40);      // and some free goals in front of the shelf
+  EXPECT_GE(inside, 10);  // 4/5 of the goals on average
+  EXPECT_LT(inside, 40);  // and some free goals in front of the shelf
 }
 
 TEST(Scenario, BallScenarioIsTheSameBodyAsTheRevoluteOne) {
@@ -217,7 +219,8 @@ TEST(Scenario, PandaTasksAreTheShippedMotionBenchMakerProblems) {
     ASSERT_EQ(env.obstacles.size(), t.environment.obstacles.size());
     for (std::size_t k = 0; k < env.obstacles.size(); ++k) {
       EXPECT_EQ(env.obstacles[k].name, t.environment.obstacles[k].name);
-      EXPECT_TRUE(env.obstacles[k].geometry.X_LG.isApprox(t.environment.obstacles[k].geometry.X_LG));
+      EXPECT_TRUE(
+          env.obstacles[k].geometry.X_LG.isApprox(t.environment.obstacles[k].geometry.X_LG));
     }
   }
 }
@@ -259,7 +262,9 @@ const std::string kPandaRobot =
     "  group: {srdf_group: panda_arm}\n"
     "  end_effector: {link: panda_grasptarget}\n";
 
-std::string panda(const std::string& rest) { return kPandaRobot + rest; }
+std::string panda(const std::string& rest) {
+  return kPandaRobot + rest;
+}
 
 const std::string kReadyTask =
     "tasks:\n"
@@ -286,25 +291,25 @@ TEST(Scenario, ConfigurationsByNameByArrayAndNamedStatesAgree) {
 }
 
 TEST(Scenario, ObstacleMotionsStayInTheirRangesAndMoveFramesRigidly) {
-  const Scenario s = parse_scenario(panda(
-      "frames:\n"
-      "  table: {position: [0.6, 0.0, 0.0], rpy: [0, 0, 0.3]}\n"
-      "obstacles:\n"
-      "  - {name: top, frame: table, box: [0.4, 0.6, 0.02], pose: {position: [0, 0, 0.3]}}\n"
-      "  - {name: leg, frame: table, cylinder: {radius: 0.02, length: 0.29},\n"
-      "     pose: {position: [0.15, 0.25, 0.145]}}\n"
-      "  - {name: ball, sphere: {radius: 0.05}, pose: {position: [0.3, -0.5, 0.8]}}\n"
-      "  - {name: can, capsule: {radius: 0.03, length: 0.1},\n"
-      "     pose: {position: [0.3, 0.5, 0.8], quaternion: {w: 2, x: 0, y: 0, z: 0}}}\n" +
-      kReadyTask +
-      "  obstacle_motion:\n"
-      "    - frame: table\n"
-      "      translation: {x: [-0.1, 0.1], y: [0.0, 0.2]}\n"
-      "      yaw: [-0.5, 0.5]\n"
-      "    - obstacles: [ball, can]\n"
-      "      translation: {z: [-0.2, 0.0]}\n"
-      "      yaw: [1.0, 1.0]\n"
-      "      pivot: [0.3, 0.0, 0.8]\n"),
+  const Scenario s = parse_scenario(
+      panda("frames:\n"
+            "  table: {position: [0.6, 0.0, 0.0], rpy: [0, 0, 0.3]}\n"
+            "obstacles:\n"
+            "  - {name: top, frame: table, box: [0.4, 0.6, 0.02], pose: {position: [0, 0, 0.3]}}\n"
+            "  - {name: leg, frame: table, cylinder: {radius: 0.02, length: 0.29},\n"
+            "     pose: {position: [0.15, 0.25, 0.145]}}\n"
+            "  - {name: ball, sphere: {radius: 0.05}, pose: {position: [0.3, -0.5, 0.8]}}\n"
+            "  - {name: can, capsule: {radius: 0.03, length: 0.1},\n"
+            "     pose: {position: [0.3, 0.5, 0.8], quaternion: {w: 2, x: 0, y: 0, z: 0}}}\n" +
+            kReadyTask +
+            "  obstacle_motion:\n"
+            "    - frame: table\n"
+            "      translation: {x: [-0.1, 0.1], y: [0.0, 0.2]}\n"
+            "      yaw: [-0.5, 0.5]\n"
+            "    - obstacles: [ball, can]\n"
+            "      translation: {z: [-0.2, 0.0]}\n"
+            "      yaw: [1.0, 1.0]\n"
+            "      pivot: [0.3, 0.0, 0.8]\n"),
       kInline);
   EXPECT_NEAR(Quat(obstacle(s.environment, "can").geometry.X_LG.linear()).w(), 1.0, 1e-15);
   TaskGenerator gen(s);
@@ -385,22 +390,23 @@ TEST(Scenario, KeepFreeRedrawsObstaclesOffTheStart) {
 
 TEST(Scenario, RandomFreeInARegionAndEeTargetsWithOrientation) {
   const Scenario s = parse_scenario(
-      panda("frames:\n"
-            "  shelf: {position: [0.5, 0.0, 0.4], rpy: [0, 0, 0.2]}\n"
-            "obstacles:\n"
-            "  - {name: board, frame: shelf, box: [0.3, 0.6, 0.02], pose: {position: [0.1, 0, 0]}}\n"
-            "tasks:\n"
-            "  start:\n"
-            "    kind: random_free\n"
-            "    ee_region: {min: [0.3, -0.3, 0.5], max: [0.6, 0.3, 0.8]}\n"
-            "  goal:\n"
-            "    kind: ee_target\n"
-            "    frame: shelf\n"
-            "    position: {min: [0.0, -0.1, 0.1], max: [0.1, 0.1, 0.2]}\n"
-            "    orientation: {rpy: [3.141592653589793, 0, 0]}\n"
-            "    orientation_tolerance: 0.3\n"
-            "  obstacle_motion:\n"
-            "    - {frame: shelf, translation: {x: [-0.05, 0.05]}, yaw: [-0.1, 0.1]}\n"),
+      panda(
+          "frames:\n"
+          "  shelf: {position: [0.5, 0.0, 0.4], rpy: [0, 0, 0.2]}\n"
+          "obstacles:\n"
+          "  - {name: board, frame: shelf, box: [0.3, 0.6, 0.02], pose: {position: [0.1, 0, 0]}}\n"
+          "tasks:\n"
+          "  start:\n"
+          "    kind: random_free\n"
+          "    ee_region: {min: [0.3, -0.3, 0.5], max: [0.6, 0.3, 0.8]}\n"
+          "  goal:\n"
+          "    kind: ee_target\n"
+          "    frame: shelf\n"
+          "    position: {min: [0.0, -0.1, 0.1], max: [0.1, 0.1, 0.2]}\n"
+          "    orientation: {rpy: [3.141592653589793, 0, 0]}\n"
+          "    orientation_tolerance: 0.3\n"
+          "  obstacle_motion:\n"
+          "    - {frame: shelf, translation: {x: [-0.05, 0.05]}, yaw: [-0.1, 0.1]}\n"),
       kInline);
   TaskGenerator gen(s);
   const auto tasks = gen.make_range(5, 0, 20);
@@ -493,21 +499,65 @@ TEST(Scenario, AttachedObjectAndTouchLinks) {
 }
 
 TEST(Scenario, MoveItImportsAsObstaclesAndRequestFile) {
-  const Scenario s = parse_scenario(
-      panda("obstacles:\n"
-            "  - moveit_scene: ../../../data/mbm/bookshelf_tall/scene0002.yaml\n"
-            "    prefix: mbm_\n"
-            "tasks:\n"
-            "  start: {kind: moveit_request, file: ../../../data/mbm/bookshelf_tall/request0002.yaml}\n"
-            "  goal: {kind: moveit_request, file: ../../../data/mbm/bookshelf_tall/request0002.yaml}\n"),
-      kInline);
+  const Scenario s =
+      parse_scenario(panda("obstacles:\n"
+                           "  - moveit_scene: ../../../data/mbm/bookshelf_tall/scene0002.yaml\n"
+                           "    prefix: mbm_\n"
+                           "tasks:\n"
+                           "  start: {kind: moveit_request, file: "
+                           "../../../data/mbm/bookshelf_tall/request0002.yaml}\n"
+                           "  goal: {kind: moveit_request, file: "
+                           "../../../data/mbm/bookshelf_tall/request0002.yaml}\n"),
+                     kInline);
   EXPECT_EQ(s.environment.obstacles.size(), 15u);
   EXPECT_EQ(s.environment.obstacles.front().name.rfind("mbm_", 0), 0u);
   const MoveItMotionPlanRequest r =
       load_motion_plan_request(kSource + "/data/mbm/bookshelf_tall/request0002.yaml");
   const Task t = make_task(s, 0, 0);
-  for (int j = 0; j < 7; ++j) EXPECT_EQ(t.goal[j], r.goal.at("panda_joint" + std::to_string(j + 1)));
+  for (int j = 0; j < 7; ++j)
+    EXPECT_EQ(t.goal[j], r.goal.at("panda_joint" + std::to_string(j + 1)));
   EXPECT_EQ(t.start[3], -2.356);
+}
+
+// ------------------------------------------------------------------------- thesis scenarios
+// Thesis 2.4's scenarios (a)-(c) written as scenario files (tests/io/data/thesis_*.yaml, the
+// examples of docs/scenarios.md): each loads and draws valid tasks with its defining property.
+
+TEST(Scenario, ThesisScenariosAreExpressible) {
+  const std::string dir = kSource + "/tests/io/data/";
+  {
+    const Scenario a = load_scenario(dir + "thesis_a.yaml");
+    const auto tasks = make_tasks(a, 1, 10);
+    expect_tasks_valid(a, tasks);
+    for (const Task& t : tasks) {
+      EXPECT_EQ(t.start, tasks[0].start);  // same query, obstacles moving
+      EXPECT_EQ(t.goal, tasks[0].goal);
+    }
+    EXPECT_FALSE(
+        obstacle(tasks[0].environment, "ball_1")
+            .geometry.X_LG.isApprox(obstacle(tasks[1].environment, "ball_1").geometry.X_LG));
+  }
+  {
+    const Scenario b = load_scenario(dir + "thesis_b.yaml");
+    const auto tasks = make_tasks(b, 1, 10);
+    expect_tasks_valid(b, tasks);
+    Data data(b.model);
+    for (const Task& t : tasks) {  // the wall is the plane y = -0.42: start outside, goal inside
+      EXPECT_LT(end_effector_pose(b.model, b.group, view(t.start), data).translation().y(), -0.42);
+      EXPECT_GT(end_effector_pose(b.model, b.group, view(t.goal), data).translation().y(), -0.42);
+    }
+    EXPECT_TRUE(obstacle(tasks[0].environment, "wall_below")
+                    .geometry.X_LG.isApprox(
+                        obstacle(tasks[9].environment, "wall_below").geometry.X_LG));  // static
+  }
+  {
+    const Scenario c = load_scenario(dir + "thesis_c.yaml");
+    ASSERT_TRUE(c.attached.has_value());
+    const auto tasks = make_tasks(c, 1, 10);
+    expect_tasks_valid(c, tasks);
+    for (std::size_t i = 1; i < tasks.size(); ++i) EXPECT_EQ(tasks[i].start, tasks[i - 1].goal);
+    for (const Task& t : tasks) EXPECT_TRUE(t.goal_target.has_value());
+  }
 }
 
 // ------------------------------------------------------------------------- errors
@@ -550,9 +600,10 @@ TEST(Scenario, ErrorsNameFileLineAndKey) {
   EXPECT_THAT(parse_error(panda("tasks:\n  start: {kind: config, values: {panda_joint9: 1.0}}\n"
                                 "  goal: {kind: named, state: ready}\n")),
               HasSubstr("no joint 'panda_joint9'"));
-  EXPECT_THAT(parse_error(panda("tasks:\n  start: {kind: config, values: [0, 0, 0, -1, 0, 1, .inf]}\n"
-                                "  goal: {kind: named, state: ready}\n")),
-              HasSubstr("expected a finite number"));
+  EXPECT_THAT(
+      parse_error(panda("tasks:\n  start: {kind: config, values: [0, 0, 0, -1, 0, 1, .inf]}\n"
+                        "  goal: {kind: named, state: ready}\n")),
+      HasSubstr("expected a finite number"));
   EXPECT_THAT(parse_error(panda(kReadyTask + "  goal: {kind: named, state: ready}\n")),
               HasSubstr("duplicate key 'goal'"));
   EXPECT_THAT(parse_error(panda("tasks:\n  start: {kind: previous_goal, first: {kind: named, "
@@ -582,14 +633,16 @@ TEST(Scenario, ErrorsNameFileLineAndKey) {
   EXPECT_THAT(obstacle_error("{name: b, sphere: {radius: 0.1}, touch_links: [panda_link11]}"),
               HasSubstr("did you mean 'panda_link1'"));
   EXPECT_THAT(parse_error(panda("obstacles:\n  - {name: b, sphere: {radius: 0.1}}\n"
-                                "  - {name: b, sphere: {radius: 0.2}}\n" + kReadyTask)),
+                                "  - {name: b, sphere: {radius: 0.2}}\n" +
+                                kReadyTask)),
               HasSubstr("obstacle 'b' defined twice"));
   // Motions.
-  auto motion_error = [&](const std::string& m, const std::string& start = "{kind: named, state: ready}") {
-    return parse_error(panda("obstacles:\n  - {name: b, sphere: {radius: 0.1}}\n"
-                             "tasks:\n  start: " + start +
-                             "\n  goal: {kind: named, state: ready}\n  obstacle_motion:\n    - " + m +
-                             "\n"));
+  auto motion_error = [&](const std::string& m,
+                          const std::string& start = "{kind: named, state: ready}") {
+    return parse_error(panda(
+        "obstacles:\n  - {name: b, sphere: {radius: 0.1}}\n"
+        "tasks:\n  start: " +
+        start + "\n  goal: {kind: named, state: ready}\n  obstacle_motion:\n    - " + m + "\n"));
   };
   EXPECT_THAT(motion_error("{obstacles: [b], translation: {x: [0.1, -0.1]}}"),
               HasSubstr("lower > upper"));

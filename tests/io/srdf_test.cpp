@@ -29,8 +29,9 @@ TEST(Srdf, Panda) {
   const SrdfGroup* arm = s.find_group("panda_arm");
   ASSERT_NE(arm, nullptr);
   // The chain panda_link0 -> panda_link8 holds joints 1..7 and the fixed joint8.
-  EXPECT_THAT(arm->joints, ElementsAre("panda_joint1", "panda_joint2", "panda_joint3", "panda_joint4",
-                                       "panda_joint5", "panda_joint6", "panda_joint7", "panda_joint8"));
+  EXPECT_THAT(arm->joints,
+              ElementsAre("panda_joint1", "panda_joint2", "panda_joint3", "panda_joint4",
+                          "panda_joint5", "panda_joint6", "panda_joint7", "panda_joint8"));
   const SrdfGroup* both = s.find_group("panda_arm_hand");
   ASSERT_NE(both, nullptr);
   EXPECT_EQ(both->joints.size(), 8u + 3u);  // + hand joint, two finger joints (fixed here)
@@ -70,13 +71,17 @@ std::string error_of(const std::string& srdf) {
 }
 
 TEST(Srdf, Malformed) {
-  EXPECT_THAT(error_of("<robot name=\"p\">\n<disable_collisions link1=\"panda_link0\" link2=\"nope\"/></robot>"),
-              HasSubstr("bad.srdf:2: disable_collisions 'panda_link0'/'nope': link 'nope' is not in model"));
+  EXPECT_THAT(
+      error_of(
+          "<robot name=\"p\">\n<disable_collisions link1=\"panda_link0\" link2=\"nope\"/></robot>"),
+      HasSubstr(
+          "bad.srdf:2: disable_collisions 'panda_link0'/'nope': link 'nope' is not in model"));
   EXPECT_THAT(error_of("<robot name=\"p\"><group name=\"g\"><joint name=\"jx\"/></group></robot>"),
               HasSubstr("bad.srdf:1: group 'g': joint 'jx' is not in model 'panda'"));
-  EXPECT_THAT(error_of("<robot name=\"p\"><group name=\"g\"><chain base_link=\"panda_link5\" "
-                       "tip_link=\"panda_link2\"/></group></robot>"),
-              HasSubstr("chain base_link 'panda_link5' is not an ancestor of tip_link 'panda_link2'"));
+  EXPECT_THAT(
+      error_of("<robot name=\"p\"><group name=\"g\"><chain base_link=\"panda_link5\" "
+               "tip_link=\"panda_link2\"/></group></robot>"),
+      HasSubstr("chain base_link 'panda_link5' is not an ancestor of tip_link 'panda_link2'"));
   EXPECT_THAT(error_of("<robot name=\"p\"><group name=\"g\"><group name=\"h\"/></group></robot>"),
               HasSubstr("group 'h' is not defined"));
   EXPECT_THAT(error_of("<robot name=\"p\"><group name=\"g\"><group name=\"h\"/></group>"
@@ -86,15 +91,18 @@ TEST(Srdf, Malformed) {
               HasSubstr("group 'g' defined twice"));
   EXPECT_THAT(error_of("<robot name=\"p\"><group_state name=\"s\" group=\"none\"/></robot>"),
               HasSubstr("group 'none' is not defined"));
-  EXPECT_THAT(error_of("<robot name=\"p\"><group name=\"g\"><joint name=\"panda_joint1\"/></group>"
-                       "<group_state name=\"s\" group=\"g\"><joint name=\"panda_joint1\" value=\"1 2\"/>"
-                       "</group_state></robot>"),
-              HasSubstr("joint 'panda_joint1' takes 1 value(s), got 2"));
-  EXPECT_THAT(error_of("<robot name=\"p\"><group name=\"g\"><joint name=\"panda_joint1\"/></group>"
-                       "<group_state name=\"s\" group=\"g\"><joint name=\"panda_joint1\" value=\"nan\"/>"
-                       "</group_state></robot>"),
-              HasSubstr("value is not finite"));
-  EXPECT_THAT(error_of("<robot name=\"p\"><end_effector name=\"e\" group=\"g\" parent_link=\"panda_link8\"/></robot>"),
+  EXPECT_THAT(
+      error_of("<robot name=\"p\"><group name=\"g\"><joint name=\"panda_joint1\"/></group>"
+               "<group_state name=\"s\" group=\"g\"><joint name=\"panda_joint1\" value=\"1 2\"/>"
+               "</group_state></robot>"),
+      HasSubstr("joint 'panda_joint1' takes 1 value(s), got 2"));
+  EXPECT_THAT(
+      error_of("<robot name=\"p\"><group name=\"g\"><joint name=\"panda_joint1\"/></group>"
+               "<group_state name=\"s\" group=\"g\"><joint name=\"panda_joint1\" value=\"nan\"/>"
+               "</group_state></robot>"),
+      HasSubstr("value is not finite"));
+  EXPECT_THAT(error_of("<robot name=\"p\"><end_effector name=\"e\" group=\"g\" "
+                       "parent_link=\"panda_link8\"/></robot>"),
               HasSubstr("end_effector 'e': group 'g' is not defined"));
   EXPECT_THAT(error_of("<robot name=\"p\"><group name=\"g\">"), HasSubstr("malformed XML"));
   EXPECT_THROW(load_srdf("/nonexistent.srdf", panda()), Error);
@@ -103,11 +111,15 @@ TEST(Srdf, Malformed) {
 TEST(Srdf, HumanWithBallJointsResolvesRevoluteNames) {
   UrdfOptions o;
   o.merge_ball_joints = true;
-  const Model m = load_urdf(std::string(AGP_SOURCE_DIR) + "/data/human_gazebo/humanSubject01_48dof.urdf", o);
+  const Model m =
+      load_urdf(std::string(AGP_SOURCE_DIR) + "/data/human_gazebo/humanSubject01_48dof.urdf", o);
   const Srdf s = load_srdf_string(
-      "<robot name=\"h\"><group name=\"arm\"><chain base_link=\"T8\" tip_link=\"RightHand\"/></group>"
-      "<group name=\"shoulder\"><joint name=\"jRightShoulder_rotx\"/><joint name=\"jRightShoulder_roty\"/></group>"
-      "<group_state name=\"up\" group=\"shoulder\"><joint name=\"jRightShoulder_rotz\" value=\"0.5\"/></group_state>"
+      "<robot name=\"h\"><group name=\"arm\"><chain base_link=\"T8\" "
+      "tip_link=\"RightHand\"/></group>"
+      "<group name=\"shoulder\"><joint name=\"jRightShoulder_rotx\"/><joint "
+      "name=\"jRightShoulder_roty\"/></group>"
+      "<group_state name=\"up\" group=\"shoulder\"><joint name=\"jRightShoulder_rotz\" "
+      "value=\"0.5\"/></group_state>"
       "</robot>",
       "h.srdf", m);
   EXPECT_THAT(s.find_group("shoulder")->joints, ElementsAre("jRightShoulder"));

@@ -18,7 +18,8 @@ namespace {
 
 using ::testing::HasSubstr;
 
-const std::string kHuman = std::string(AGP_SOURCE_DIR) + "/data/human_gazebo/humanSubject01_48dof.urdf";
+const std::string kHuman =
+    std::string(AGP_SOURCE_DIR) + "/data/human_gazebo/humanSubject01_48dof.urdf";
 const std::string kPanda = std::string(AGP_SOURCE_DIR) + "/data/panda/panda_spherized.urdf";
 
 std::string write_temp(const std::string& name, const std::string& text) {
@@ -28,28 +29,34 @@ std::string write_temp(const std::string& name, const std::string& text) {
 }
 
 // A small valid robot; the malformed cases below edit one element of it.
-std::string robot(const std::string& joint1_extra = "", const std::string& geometry = "<box size=\"0.1 0.2 0.3\"/>",
+std::string robot(const std::string& joint1_extra = "",
+                  const std::string& geometry = "<box size=\"0.1 0.2 0.3\"/>",
                   const std::string& more = "", const std::string& axis = "0 0 1",
                   const std::string& limits = "lower=\"-1\" upper=\"1\"") {
   return "<?xml version=\"1.0\"?>\n"
          "<robot name=\"r\">\n"
          "  <link name=\"base\"/>\n"
          "  <link name=\"a\">\n"
-         "    <collision><origin xyz=\"0 0 0.1\"/><geometry>" + geometry + "</geometry></collision>\n"
+         "    <collision><origin xyz=\"0 0 0.1\"/><geometry>" +
+         geometry +
+         "</geometry></collision>\n"
          "  </link>\n"
          "  <link name=\"b\"/>\n"
          "  <joint name=\"j1\" type=\"revolute\">\n"
          "    <parent link=\"base\"/><child link=\"a\"/>\n"
          "    <origin xyz=\"0 0 1\" rpy=\"0 0 0\"/>\n"
-         "    <axis xyz=\"" + axis + "\"/>\n"
-         "    <limit " + limits + " effort=\"1\" velocity=\"2\"/>\n" + joint1_extra +
+         "    <axis xyz=\"" +
+         axis +
+         "\"/>\n"
+         "    <limit " +
+         limits + " effort=\"1\" velocity=\"2\"/>\n" + joint1_extra +
          "  </joint>\n"
          "  <joint name=\"j2\" type=\"prismatic\">\n"
          "    <parent link=\"a\"/><child link=\"b\"/>\n"
          "    <axis xyz=\"1 0 0\"/>\n"
          "    <limit lower=\"0\" upper=\"0.5\" effort=\"1\" velocity=\"1\"/>\n"
-         "  </joint>\n" + more +
-         "</robot>\n";
+         "  </joint>\n" +
+         more + "</robot>\n";
 }
 
 // Loads `text` from a file and returns the error message ("" if it loaded).
@@ -88,7 +95,8 @@ TEST(Urdf, AxisIsNormalised) {
 }
 
 TEST(Urdf, CapsuleIsSupported) {
-  const Model m = load_urdf(write_temp("capsule", robot("", "<capsule radius=\"0.05\" length=\"0.3\"/>")));
+  const Model m =
+      load_urdf(write_temp("capsule", robot("", "<capsule radius=\"0.05\" length=\"0.3\"/>")));
   ASSERT_EQ(m.link(1).collision.size(), 1u);
   EXPECT_EQ(m.link(1).collision[0].type, GeometryType::kCapsule);
   EXPECT_DOUBLE_EQ(m.link(1).collision[0].radius, 0.05);
@@ -134,24 +142,32 @@ const std::string kBox = "<box size=\"1 1 1\"/>";
 INSTANTIATE_TEST_SUITE_P(
     Cases, UrdfMalformed,
     ::testing::Values(
-        Malformed{"cycle", robot("", kBox,
-                                 "<joint name=\"j3\" type=\"fixed\"><parent link=\"b\"/><child link=\"base\"/></joint>\n"),
+        Malformed{"cycle",
+                  robot("", kBox,
+                        "<joint name=\"j3\" type=\"fixed\"><parent link=\"b\"/><child "
+                        "link=\"base\"/></joint>\n"),
                   {"joint cycle", "'j3'", "'j1'", "'j2'"}},
         Malformed{"two_parents",
                   robot("", kBox,
                         "<link name=\"c\"/>\n"
-                        "<joint name=\"j3\" type=\"fixed\"><parent link=\"c\"/><child link=\"b\"/></joint>\n"),
+                        "<joint name=\"j3\" type=\"fixed\"><parent link=\"c\"/><child "
+                        "link=\"b\"/></joint>\n"),
                   {"joint 'j3'", "link 'b' has two parents", "'j2'"}},
-        Malformed{"lower_upper", robot("", kBox, "", "0 0 1", "lower=\"2\" upper=\"1\""),
+        Malformed{"lower_upper",
+                  robot("", kBox, "", "0 0 1", "lower=\"2\" upper=\"1\""),
                   {":12: joint 'j1': lower limit 2 > upper limit 1"}},
         Malformed{"zero_axis", robot("", kBox, "", "0 0 0"), {"joint 'j1'", "axis is zero"}},
-        Malformed{"negative_box", robot("", "<box size=\"0.1 -0.2 0.3\"/>"),
+        Malformed{"negative_box",
+                  robot("", "<box size=\"0.1 -0.2 0.3\"/>"),
                   {"link 'a'", "box size must be positive"}},
-        Malformed{"zero_sphere", robot("", "<sphere radius=\"0\"/>"),
+        Malformed{"zero_sphere",
+                  robot("", "<sphere radius=\"0\"/>"),
                   {"link 'a'", "sphere radius must be positive"}},
-        Malformed{"negative_cylinder", robot("", "<cylinder radius=\"0.1\" length=\"-1\"/>"),
+        Malformed{"negative_cylinder",
+                  robot("", "<cylinder radius=\"0.1\" length=\"-1\"/>"),
                   {"link 'a'", "cylinder length must be positive"}},
-        Malformed{"nan_limit", robot("", kBox, "", "0 0 1", "lower=\"nan\" upper=\"1\""),
+        Malformed{"nan_limit",
+                  robot("", kBox, "", "0 0 1", "lower=\"nan\" upper=\"1\""),
                   {"joint 'j1'", "lower", "not a finite number: 'nan'"}},
         Malformed{"inf_origin",
                   [] {
@@ -160,25 +176,31 @@ INSTANTIATE_TEST_SUITE_P(
                     return text;
                   }(),
                   {"joint 'j1'", "xyz", "not three finite numbers"}},
-        Malformed{"nan_radius", robot("", "<sphere radius=\"NaN\"/>"),
+        Malformed{"nan_radius",
+                  robot("", "<sphere radius=\"NaN\"/>"),
                   {"link 'a'", "radius", "not a finite number"}},
         Malformed{"unknown_parent",
                   robot("", kBox,
-                        "<joint name=\"j3\" type=\"fixed\"><parent link=\"nowhere\"/><child link=\"b\"/></joint>\n"),
+                        "<joint name=\"j3\" type=\"fixed\"><parent link=\"nowhere\"/><child "
+                        "link=\"b\"/></joint>\n"),
                   {"joint 'j3'", "parent link 'nowhere' is not defined"}},
         Malformed{"unknown_child",
                   robot("", kBox,
-                        "<joint name=\"j3\" type=\"fixed\"><parent link=\"b\"/><child link=\"ghost\"/></joint>\n"),
+                        "<joint name=\"j3\" type=\"fixed\"><parent link=\"b\"/><child "
+                        "link=\"ghost\"/></joint>\n"),
                   {"joint 'j3'", "child link 'ghost' is not defined"}},
-        Malformed{"several_roots", robot("", kBox, "<link name=\"orphan\"/>\n"),
+        Malformed{"several_roots",
+                  robot("", kBox, "<link name=\"orphan\"/>\n"),
                   {"several roots", "'base'", "'orphan'"}},
-        Malformed{"mesh", robot("", "<mesh filename=\"a.stl\"/>"),
+        Malformed{"mesh",
+                  robot("", "<mesh filename=\"a.stl\"/>"),
                   {"link 'a'", "collision mesh geometry is not supported"}},
-        Malformed{"duplicate_link", robot("", kBox, "<link name=\"a\"/>\n"),
-                  {"link 'a' defined twice"}},
+        Malformed{
+            "duplicate_link", robot("", kBox, "<link name=\"a\"/>\n"), {"link 'a' defined twice"}},
         Malformed{"duplicate_joint",
                   robot("", kBox,
-                        "<link name=\"c\"/><joint name=\"j1\" type=\"fixed\"><parent link=\"b\"/><child link=\"c\"/></joint>\n"),
+                        "<link name=\"c\"/><joint name=\"j1\" type=\"fixed\"><parent "
+                        "link=\"b\"/><child link=\"c\"/></joint>\n"),
                   {"joint 'j1' defined twice"}},
         Malformed{"missing_limit",
                   [] {
@@ -202,17 +224,23 @@ INSTANTIATE_TEST_SUITE_P(
                     return text;
                   }(),
                   {"joint 'j1'", "floating joints are not supported"}},
-        Malformed{"repeated_attribute", robot("", kBox, "", "0 0 1", "lower=\"-1\" upper=\"1\" velocity=\"-3\""),
+        Malformed{"repeated_attribute",
+                  robot("", kBox, "", "0 0 1", "lower=\"-1\" upper=\"1\" velocity=\"-3\""),
                   {"malformed XML", "attribute 'velocity' repeated"}},
-        Malformed{"bad_xml", "<robot name=\"r\"><link name=\"a\"></robot>", {":1: malformed XML", "closes <link>"}},
+        Malformed{"bad_xml",
+                  "<robot name=\"r\"><link name=\"a\"></robot>",
+                  {":1: malformed XML", "closes <link>"}},
         Malformed{"not_robot", "<model name=\"r\"/>", {"expected <robot>"}},
         Malformed{"no_links", "<robot name=\"r\"/>", {"has no <link>"}},
         Malformed{"self_parent",
                   robot("", kBox,
-                        "<link name=\"c\"/><joint name=\"j3\" type=\"fixed\"><parent link=\"c\"/><child link=\"c\"/></joint>\n"),
+                        "<link name=\"c\"/><joint name=\"j3\" type=\"fixed\"><parent "
+                        "link=\"c\"/><child link=\"c\"/></joint>\n"),
                   {"joint 'j3'", "its own parent"}},
         Malformed{"geometry_empty", robot("", ""), {"link 'a'", "exactly one shape"}}),
-    [](const ::testing::TestParamInfo<Malformed>& case_info) { return std::string(case_info.param.name); });
+    [](const ::testing::TestParamInfo<Malformed>& case_info) {
+      return std::string(case_info.param.name);
+    });
 
 TEST(Urdf, NegativeVelocityRejected) {
   std::string t = robot();
@@ -316,7 +344,8 @@ void expect_geometry_matches_urdfdom(const std::string& path) {
       const urdf::Collision& uc = *ul->collision_array[i];
       const auto& p = uc.origin.position;
       const auto& r = uc.origin.rotation;
-      EXPECT_TRUE(g.X_LG.translation().isApprox(Vec3(p.x, p.y, p.z), 1e-12) || Vec3(p.x, p.y, p.z).norm() < 1e-12);
+      EXPECT_TRUE(g.X_LG.translation().isApprox(Vec3(p.x, p.y, p.z), 1e-12) ||
+                  Vec3(p.x, p.y, p.z).norm() < 1e-12);
       const Mat3 R = Quat(r.w, r.x, r.y, r.z).toRotationMatrix();
       EXPECT_LT((g.X_LG.linear() - R).norm(), 1e-9) << l.name;
       switch (uc.geometry->type) {
@@ -346,8 +375,12 @@ void expect_geometry_matches_urdfdom(const std::string& path) {
   EXPECT_GT(compared, 10);
 }
 
-TEST(Urdf, HumanGeometryMatchesUrdfdom) { expect_geometry_matches_urdfdom(kHuman); }
-TEST(Urdf, PandaGeometryMatchesUrdfdom) { expect_geometry_matches_urdfdom(kPanda); }
+TEST(Urdf, HumanGeometryMatchesUrdfdom) {
+  expect_geometry_matches_urdfdom(kHuman);
+}
+TEST(Urdf, PandaGeometryMatchesUrdfdom) {
+  expect_geometry_matches_urdfdom(kPanda);
+}
 
 }  // namespace
 }  // namespace agp

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "agp/core/error.hpp"
+#include "agp/core/random.hpp"
 
 namespace agp {
 namespace {
@@ -271,6 +272,33 @@ TEST(BvhMalformed, TruncationsNeverCrash) {
     }
   }
   EXPECT_GT(errors, static_cast<int>(text.size()) / 2);
+}
+
+TEST(BvhMalformed, RandomCorruptionsNeverCrash) {
+  // Bytes replaced, deleted or duplicated at random (fixed seed): agp::Error or a valid motion.
+  const std::string text = join(valid_lines());
+  const char alphabet[] = "{}0123456789.-+eE \n\tXYZrotationJOINTEnd SiteMOTIONFrames:";
+  Rng rng(31);
+  int errors = 0;
+  for (int trial = 0; trial < 3000; ++trial) {
+    std::string t = text;
+    const int edits = 1 + static_cast<int>(rng.uniform_index(4));
+    for (int e = 0; e < edits && !t.empty(); ++e) {
+      const std::size_t i = rng.uniform_index(t.size());
+      switch (rng.uniform_index(3)) {
+        case 0: t[i] = alphabet[rng.uniform_index(sizeof alphabet - 1)]; break;
+        case 1: t.erase(i, 1 + rng.uniform_index(8)); break;
+        default: t.insert(i, t.substr(i, 1 + rng.uniform_index(12))); break;
+      }
+    }
+    try {
+      const BvhMotion m = parse_bvh(t, "t.bvh");
+      EXPECT_EQ(m.values.size(), static_cast<std::size_t>(m.frame_count * m.channel_count));
+    } catch (const Error&) {
+      ++errors;
+    }
+  }
+  EXPECT_GT(errors, 1000);
 }
 
 }  // namespace

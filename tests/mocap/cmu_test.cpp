@@ -5,8 +5,8 @@
 //  62_03, sawing: frames ~0-100 reach, ~100-400 picking up and placing the saw (fast, turning),
 //  ~400-500 slow positioning, ~500-1150 saw strokes (about 16 cm back and forth along one line,
 //  orientation within ~15 degrees), then putting the saw down.
-//  62_12, drinking: ~400-495 the hand rises by ~27 cm and tilts the bottle (up to 350 deg/s),
-//  ~500-555 holds still at the mouth, ~560-700 comes back down (tilting back) by ~28 cm.
+//  62_12, drinking: ~400-495 the hand rises by ~30 cm and tilts the bottle (up to 350 deg/s),
+//  ~500-555 holds still at the mouth, ~560-700 comes back down (tilting back) by ~29 cm.
 //
 // Frame numbers are after dropping the T-pose frame 0.
 

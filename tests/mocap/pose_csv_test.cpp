@@ -96,5 +96,32 @@ TEST(PoseCsv, MalformedFilesNameTheLine) {
                   ::testing::HasSubstr("cannot open pose CSV file '/nonexistent/p.csv'")));
 }
 
+TEST(PoseCsv, RandomCorruptionsNeverCrash) {
+  Rng rng(5);
+  SyntheticMotion m(60.0);
+  m.hold(0.1).translate(Vec3(0.1, 0, 0), 0.1);
+  const std::string text = format_pose_csv(m.clean());
+  const char alphabet[] = "0123456789.,-+eEn\n ";
+  int errors = 0;
+  for (int trial = 0; trial < 3000; ++trial) {
+    std::string t = text;
+    const int edits = 1 + static_cast<int>(rng.uniform_index(4));
+    for (int e = 0; e < edits && !t.empty(); ++e) {
+      const std::size_t i = rng.uniform_index(t.size());
+      switch (rng.uniform_index(3)) {
+        case 0: t[i] = alphabet[rng.uniform_index(sizeof alphabet - 1)]; break;
+        case 1: t.erase(i, 1 + rng.uniform_index(8)); break;
+        default: t.insert(i, t.substr(i, 1 + rng.uniform_index(12))); break;
+      }
+    }
+    try {
+      parse_pose_csv(t, "p.csv").validate();
+    } catch (const Error&) {
+      ++errors;
+    }
+  }
+  EXPECT_GT(errors, 1000);
+}
+
 }  // namespace
 }  // namespace agp

@@ -207,6 +207,10 @@ TEST(Segmentation, ShortAndDegenerateClips) {
   Clip one = two.slice(0, 0);
   EXPECT_THROW(segment_clip(one, params), Error);
 
+  Clip nan = two;
+  nan.p_WE[1].x() = std::nan("");
+  EXPECT_THROW(segment_clip(nan, params), Error);
+
   MocapParams bad;
   bad.stationary_threshold = -1.0;
   EXPECT_THROW(Segmenter{bad}, Error);

@@ -19,11 +19,16 @@ namespace agp {
 namespace {
 
 constexpr double kPi = std::numbers::pi;
-const std::string kHuman = std::string(AGP_SOURCE_DIR) + "/data/human_gazebo/humanSubject01_48dof.urdf";
+const std::string kHuman =
+    std::string(AGP_SOURCE_DIR) + "/data/human_gazebo/humanSubject01_48dof.urdf";
 const std::string kPanda = std::string(AGP_SOURCE_DIR) + "/data/panda/panda_spherized.urdf";
 
-ConfigView view(const VecX& v) { return {v.data(), static_cast<std::size_t>(v.size())}; }
-ConfigSpan span(VecX& v) { return {v.data(), static_cast<std::size_t>(v.size())}; }
+ConfigView view(const VecX& v) {
+  return {v.data(), static_cast<std::size_t>(v.size())};
+}
+ConfigSpan span(VecX& v) {
+  return {v.data(), static_cast<std::size_t>(v.size())};
+}
 
 const Model& human_ball() {
   static const Model m = [] {
@@ -34,7 +39,9 @@ const Model& human_ball() {
   return m;
 }
 
-Quat quat_at(const VecX& q, int offset) { return Quat(q[offset], q[offset + 1], q[offset + 2], q[offset + 3]); }
+Quat quat_at(const VecX& q, int offset) {
+  return Quat(q[offset], q[offset + 1], q[offset + 2], q[offset + 3]);
+}
 
 // Upper quantile of chi-square with k degrees of freedom at p = 0.001 (Wilson-Hilferty).
 double chi2_critical(int k) {
@@ -44,7 +51,9 @@ double chi2_critical(int k) {
 }
 
 // Single-joint group of the named ball joint.
-Group ball_group(const Model& m, const std::string& name) { return make_group(m, name, {name}); }
+Group ball_group(const Model& m, const std::string& name) {
+  return make_group(m, name, {name});
+}
 
 // Shoemake's Haar-uniform quaternion, written independently of the library.
 Quat reference_haar(Rng& rng) {
@@ -69,7 +78,8 @@ TEST(SwingTwist, KnownRotations) {
   EXPECT_NEAR(s[1], -0.4, 1e-12);
   EXPECT_NEAR(s[2], 0, 1e-12);
   // R = R_swing * R_twist.
-  const Quat q = Quat(Eigen::AngleAxisd(0.5, Vec3(1, 0, 1).normalized())) * Quat(Eigen::AngleAxisd(-1.2, Vec3::UnitY()));
+  const Quat q = Quat(Eigen::AngleAxisd(0.5, Vec3(1, 0, 1).normalized())) *
+                 Quat(Eigen::AngleAxisd(-1.2, Vec3::UnitY()));
   const Vec3 st = swing_twist(b, q);
   EXPECT_NEAR(st[0], 0.5 / std::sqrt(2.0), 1e-12);
   EXPECT_NEAR(st[1], 0.5 / std::sqrt(2.0), 1e-12);
@@ -234,7 +244,8 @@ TEST(BallSampling, FullRangeAngleDensity) {
     ++count[std::min(bins - 1, static_cast<int>(F * bins))];
   }
   double chi2 = 0.0;
-  for (const int c : count) chi2 += (c - n / double(bins)) * (c - n / double(bins)) / (n / double(bins));
+  for (const int c : count)
+    chi2 += (c - n / double(bins)) * (c - n / double(bins)) / (n / double(bins));
   EXPECT_LT(chi2, chi2_critical(bins - 1)) << "chi2 = " << chi2;
 }
 
@@ -252,7 +263,8 @@ void check_limited_ball(const std::string& joint_name, std::uint64_t seed) {
     const double hi[3] = {b.swing1_upper, b.swing2_upper, b.twist_upper};
     int idx = 0;
     for (int a = 0; a < 3; ++a) {
-      const int i = std::clamp(static_cast<int>((st[a] - lo[a]) / (hi[a] - lo[a]) * per), 0, per - 1);
+      const int i =
+          std::clamp(static_cast<int>((st[a] - lo[a]) / (hi[a] - lo[a]) * per), 0, per - 1);
       idx = idx * per + i;
     }
     return idx;
@@ -282,21 +294,29 @@ void check_limited_ball(const std::string& joint_name, std::uint64_t seed) {
     chi2 += d * d / s;
     ++used;
   }
-  std::printf("  %s: Haar acceptance %.4f, chi2 = %.1f over %d bins (critical %.1f)\n", joint_name.c_str(),
-              double(n) / double(draws), chi2, used, chi2_critical(used - 1));
+  std::printf("  %s: Haar acceptance %.4f, chi2 = %.1f over %d bins (critical %.1f)\n",
+              joint_name.c_str(), double(n) / double(draws), chi2, used, chi2_critical(used - 1));
   EXPECT_LT(chi2, chi2_critical(used - 1)) << joint_name;
 }
 
-TEST(BallSampling, ShoulderUniformWithinLimits) { check_limited_ball("jRightShoulder", 8); }
-TEST(BallSampling, SpineUniformWithinLimits) { check_limited_ball("jT9T8", 9); }
-TEST(BallSampling, AnkleUniformWithinLimits) { check_limited_ball("jLeftAnkle", 10); }
+TEST(BallSampling, ShoulderUniformWithinLimits) {
+  check_limited_ball("jRightShoulder", 8);
+}
+TEST(BallSampling, SpineUniformWithinLimits) {
+  check_limited_ball("jT9T8", 9);
+}
+TEST(BallSampling, AnkleUniformWithinLimits) {
+  check_limited_ball("jLeftAnkle", 10);
+}
 
 // The Euler box (revolute limits) and the swing-twist box are different sets of rotations.
 // Measure, by Haar-uniform sampling of each, the fraction lying in the other (docs/model.md).
 TEST(BallSampling, EulerBoxVersusSwingTwistBox) {
   const Model& m = human_ball();
   Rng rng(12);
-  std::printf("  joint            P(swing-twist sample in Euler box)  P(Euler sample in swing-twist box)\n");
+  std::printf(
+      "  joint            P(swing-twist sample in Euler box)  P(Euler sample in swing-twist "
+      "box)\n");
   for (const Joint& j : m.joints()) {
     if (j.type != JointType::kBall) continue;
     const ConfigSpace cs(m, ball_group(m, j.name));
@@ -308,7 +328,8 @@ TEST(BallSampling, EulerBoxVersusSwingTwistBox) {
     for (int i = 0; i < n; ++i) {
       cs.sample_uniform(rng, span(q));
       const Vec3 a = ball_to_euler(j, quat_at(q, 0));
-      if ((a.array() >= lo.array() - 1e-9).all() && (a.array() <= hi.array() + 1e-9).all()) ++st_in_euler;
+      if ((a.array() >= lo.array() - 1e-9).all() && (a.array() <= hi.array() + 1e-9).all())
+        ++st_in_euler;
     }
     // Haar-uniform in the Euler box: for orthogonal axes the Haar density in Euler angles is
     // |cos(a2)| (a2 the middle angle), so accept uniform angles with that probability.
@@ -335,7 +356,8 @@ TEST(GaussianSampling, RealJointScale) {
   const Group g = make_chain_group(m, "arm", "panda_joint1", "panda_joint7");
   const ConfigSpace cs(m, g);
   VecX center(7);
-  for (int i = 0; i < 7; ++i) center[i] = 0.5 * (cs.coordinates()[i].lower + cs.coordinates()[i].upper);
+  for (int i = 0; i < 7; ++i)
+    center[i] = 0.5 * (cs.coordinates()[i].lower + cs.coordinates()[i].upper);
   const double sigma = 0.05;
   Rng rng(13);
   const int n = 20000;
@@ -373,7 +395,8 @@ TEST(GaussianSampling, BallAngleDistribution) {
     ++count[std::min(bins - 1, static_cast<int>(F * bins))];
   }
   double chi2 = 0.0;
-  for (const int c : count) chi2 += (c - n / double(bins)) * (c - n / double(bins)) / (n / double(bins));
+  for (const int c : count)
+    chi2 += (c - n / double(bins)) * (c - n / double(bins)) / (n / double(bins));
   EXPECT_LT(chi2, chi2_critical(bins - 1)) << "chi2 = " << chi2;
   EXPECT_NEAR(sum2 / n, 3.0, 0.1);  // E|n|^2 = 3
 }

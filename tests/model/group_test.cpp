@@ -19,11 +19,16 @@ namespace {
 
 using ::testing::HasSubstr;
 
-const std::string kHuman = std::string(AGP_SOURCE_DIR) + "/data/human_gazebo/humanSubject01_48dof.urdf";
+const std::string kHuman =
+    std::string(AGP_SOURCE_DIR) + "/data/human_gazebo/humanSubject01_48dof.urdf";
 const std::string kPanda = std::string(AGP_SOURCE_DIR) + "/data/panda/panda_spherized.urdf";
 
-ConfigView view(const VecX& v) { return {v.data(), static_cast<std::size_t>(v.size())}; }
-ConfigSpan span(VecX& v) { return {v.data(), static_cast<std::size_t>(v.size())}; }
+ConfigView view(const VecX& v) {
+  return {v.data(), static_cast<std::size_t>(v.size())};
+}
+ConfigSpan span(VecX& v) {
+  return {v.data(), static_cast<std::size_t>(v.size())};
+}
 
 const Model& human() {
   static const Model m = load_urdf(kHuman);
@@ -46,10 +51,11 @@ std::vector<std::string> joint_names(const Model& m, const Group& g) {
 
 TEST(Group, HumanRightArmRevolute) {
   const Group g = make_humanoid_group(human(), "right_arm");
-  EXPECT_THAT(joint_names(human(), g),
-              ::testing::ElementsAre("jRightC7Shoulder_rotx", "jRightShoulder_rotx", "jRightShoulder_roty",
-                                     "jRightShoulder_rotz", "jRightElbow_roty", "jRightElbow_rotz",
-                                     "jRightWrist_rotx", "jRightWrist_rotz"));
+  EXPECT_THAT(
+      joint_names(human(), g),
+      ::testing::ElementsAre("jRightC7Shoulder_rotx", "jRightShoulder_rotx", "jRightShoulder_roty",
+                             "jRightShoulder_rotz", "jRightElbow_roty", "jRightElbow_rotz",
+                             "jRightWrist_rotx", "jRightWrist_rotz"));
   EXPECT_EQ(g.nq, 8);
   EXPECT_EQ(g.nv, 8);
   EXPECT_EQ(human().link(g.end_effector.link).name, "RightHand");
@@ -64,9 +70,9 @@ TEST(Group, HumanRightArmBall) {
                                      "jRightElbow_rotz", "jRightWrist_rotx", "jRightWrist_rotz"));
   std::vector<JointType> types;
   for (const int k : g.joints) types.push_back(m.joint(k).type);
-  EXPECT_THAT(types, ::testing::ElementsAre(JointType::kRevolute, JointType::kBall, JointType::kRevolute,
+  EXPECT_THAT(types, ::testing::ElementsAre(JointType::kRevolute, JointType::kBall,
                                             JointType::kRevolute, JointType::kRevolute,
-                                            JointType::kRevolute));
+                                            JointType::kRevolute, JointType::kRevolute));
   EXPECT_EQ(g.nq, 1 + 4 + 4);
   EXPECT_EQ(g.nv, 8);
   EXPECT_THAT(g.q_offsets, ::testing::ElementsAre(0, 1, 5, 6, 7, 8));
@@ -76,8 +82,9 @@ TEST(Group, HumanRightArmTorso) {
   const Group g = make_humanoid_group(human(), "right_arm_torso");
   EXPECT_EQ(g.joints.size(), 17u);
   const auto names = joint_names(human(), g);
-  for (const char* n : {"jL5S1_rotx", "jL5S1_roty", "jL4L3_rotx", "jL4L3_roty", "jL1T12_rotx",
-                        "jL1T12_roty", "jT9T8_rotx", "jT9T8_roty", "jT9T8_rotz", "jRightWrist_rotz"})
+  for (const char* n :
+       {"jL5S1_rotx", "jL5S1_roty", "jL4L3_rotx", "jL4L3_roty", "jL1T12_rotx", "jL1T12_roty",
+        "jT9T8_rotx", "jT9T8_roty", "jT9T8_rotz", "jRightWrist_rotz"})
     EXPECT_THAT(names, ::testing::Contains(n));
   const Group gb = make_humanoid_group(human_ball(), "right_arm_torso");
   EXPECT_EQ(gb.joints.size(), 13u);  // 2+2+2 spine, T9T8 ball, C7, shoulder ball, 2+2
@@ -119,7 +126,7 @@ TEST(Group, ChainErrors) {
 TEST(Group, FullRoundTripAndHeldPosture) {
   const Model& m = human_ball();
   Group g = make_humanoid_group(m, "right_arm");
-  set_fixed_posture(m, g, {{"jLeftElbow_rotz", {-1.0}}, {"jRightHip", {0.9, 0.1, 0.2, 0.3}}});
+  set_fixed_posture(m, g, {{"jLeftElbow_rotz", {-1.0}}, {"jRightHip", {0.98, 0.05, -0.15, 0.1}}});
   const ConfigSpace cs(m, g);
   Rng rng(1);
   VecX qg(g.nq), back(g.nq), full(m.nq());
@@ -139,6 +146,7 @@ TEST(Group, FullRoundTripAndHeldPosture) {
   }
   EXPECT_THROW(set_fixed_posture(m, g, {{"jRightHandCOM", {0.0}}}), Error);
   EXPECT_THROW(set_fixed_posture(m, g, {{"jRightHip", {1.0}}}), Error);
+  EXPECT_THROW(set_fixed_posture(m, g, {{"jRightHip", {0.9, 0.1, 0.2, 0.3}}}), Error);  // swing y > 0.26
   EXPECT_THROW(set_fixed_posture(m, g, {{"nope", {1.0}}}), Error);
   VecX wrong(3);
   EXPECT_THROW(g.to_full(m, view(wrong), full), Error);
@@ -150,7 +158,9 @@ TEST(Group, MergedComponentPostureMatchesRevoluteModel) {
   Group gb = make_humanoid_group(mb, "right_arm");
   Group gr = make_humanoid_group(mr, "right_arm");
   const std::vector<std::pair<std::string, std::vector<double>>> posture = {
-      {"jLeftShoulder_rotx", {0.4}}, {"jLeftShoulder_roty", {-0.3}}, {"jLeftShoulder_rotz", {-0.7}}};
+      {"jLeftShoulder_rotx", {0.4}},
+      {"jLeftShoulder_roty", {-0.3}},
+      {"jLeftShoulder_rotz", {-0.7}}};
   set_fixed_posture(mb, gb, posture);
   set_fixed_posture(mr, gr, posture);
   Data db(mb), dr(mr);
@@ -160,7 +170,8 @@ TEST(Group, MergedComponentPostureMatchesRevoluteModel) {
   group_forward_kinematics(mr, gr, view(VecX::Zero(gr.nq).eval()), dr);
   const int kb = *mb.find_link("LeftHand");
   const int kr = *mr.find_link("LeftHand");
-  EXPECT_TRUE(db.X_WL[static_cast<std::size_t>(kb)].isApprox(dr.X_WL[static_cast<std::size_t>(kr)], 1e-12));
+  EXPECT_TRUE(
+      db.X_WL[static_cast<std::size_t>(kb)].isApprox(dr.X_WL[static_cast<std::size_t>(kr)], 1e-12));
 }
 
 TEST(Group, MovingLinksAreExactlyThoseThatMove) {
@@ -178,7 +189,8 @@ TEST(Group, MovingLinksAreExactlyThoseThatMove) {
       group_forward_kinematics(*m, g, view(qa), a);
       group_forward_kinematics(*m, g, view(qb), b);
       for (int k = 0; k < m->num_links(); ++k)
-        if (!a.X_WL[static_cast<std::size_t>(k)].isApprox(b.X_WL[static_cast<std::size_t>(k)], 1e-12))
+        if (!a.X_WL[static_cast<std::size_t>(k)].isApprox(b.X_WL[static_cast<std::size_t>(k)],
+                                                          1e-12))
           moved[static_cast<std::size_t>(k)] = 1;
     }
     std::vector<int> observed;
@@ -187,7 +199,8 @@ TEST(Group, MovingLinksAreExactlyThoseThatMove) {
     EXPECT_EQ(observed, moving);
     EXPECT_TRUE(std::find(moving.begin(), moving.end(), *m->find_link("Head")) != moving.end());
     EXPECT_TRUE(std::find(moving.begin(), moving.end(), *m->find_link("LeftHand")) != moving.end());
-    EXPECT_TRUE(std::find(moving.begin(), moving.end(), *m->find_link("RightFoot")) == moving.end());
+    EXPECT_TRUE(std::find(moving.begin(), moving.end(), *m->find_link("RightFoot")) ==
+                moving.end());
   }
 }
 

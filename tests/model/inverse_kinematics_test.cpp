@@ -15,11 +15,16 @@
 namespace agp {
 namespace {
 
-const std::string kHuman = std::string(AGP_SOURCE_DIR) + "/data/human_gazebo/humanSubject01_48dof.urdf";
+const std::string kHuman =
+    std::string(AGP_SOURCE_DIR) + "/data/human_gazebo/humanSubject01_48dof.urdf";
 const std::string kPanda = std::string(AGP_SOURCE_DIR) + "/data/panda/panda_spherized.urdf";
 
-ConfigView view(const VecX& v) { return {v.data(), static_cast<std::size_t>(v.size())}; }
-ConfigSpan span(VecX& v) { return {v.data(), static_cast<std::size_t>(v.size())}; }
+ConfigView view(const VecX& v) {
+  return {v.data(), static_cast<std::size_t>(v.size())};
+}
+ConfigSpan span(VecX& v) {
+  return {v.data(), static_cast<std::size_t>(v.size())};
+}
 
 struct Outcome {
   int converged = 0;
@@ -57,8 +62,9 @@ Outcome run(const Model& m, const Group& g, const IkSettings& s, int targets, st
       }
     }
   }
-  std::printf("  %s: %d/%d converged, %.1f iterations and %.2f attempts per target\n", g.name.c_str(),
-              out.converged, out.total, double(out.iterations) / out.total, double(out.attempts) / out.total);
+  std::printf("  %s: %d/%d converged, %.1f iterations and %.2f attempts per target\n",
+              g.name.c_str(), out.converged, out.total, double(out.iterations) / out.total,
+              double(out.attempts) / out.total);
   return out;
 }
 

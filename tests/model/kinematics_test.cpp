@@ -23,13 +23,20 @@ namespace agp {
 namespace {
 
 constexpr double kPi = std::numbers::pi;
-const std::string kHuman = std::string(AGP_SOURCE_DIR) + "/data/human_gazebo/humanSubject01_48dof.urdf";
+const std::string kHuman =
+    std::string(AGP_SOURCE_DIR) + "/data/human_gazebo/humanSubject01_48dof.urdf";
 const std::string kPanda = std::string(AGP_SOURCE_DIR) + "/data/panda/panda_spherized.urdf";
 
-ConfigView view(const VecX& v) { return {v.data(), static_cast<std::size_t>(v.size())}; }
-ConfigSpan span(VecX& v) { return {v.data(), static_cast<std::size_t>(v.size())}; }
+ConfigView view(const VecX& v) {
+  return {v.data(), static_cast<std::size_t>(v.size())};
+}
+ConfigSpan span(VecX& v) {
+  return {v.data(), static_cast<std::size_t>(v.size())};
+}
 
-Iso3 rot_z(double a) { return Iso3(Eigen::AngleAxisd(a, Vec3::UnitZ())); }
+Iso3 rot_z(double a) {
+  return Iso3(Eigen::AngleAxisd(a, Vec3::UnitZ()));
+}
 
 // ---------------------------------------------------------------- hand-computed chain
 
@@ -80,7 +87,8 @@ TEST(Kinematics, HandComputedChain) {
   EXPECT_TRUE(d.X_WL[2].translation().isApprox(Vec3(-0.5, 1, 1)));
   EXPECT_TRUE(d.X_WL[2].linear().isApprox(rot_z(kPi).linear()));
   // l3: l2 + Rz(pi) (0,0,1) = (-0.5, 1, 2); rotation Rz(pi) Rx(pi/2).
-  const Mat3 R3 = rot_z(kPi).linear() * Eigen::AngleAxisd(kPi / 2, Vec3::UnitX()).toRotationMatrix();
+  const Mat3 R3 =
+      rot_z(kPi).linear() * Eigen::AngleAxisd(kPi / 2, Vec3::UnitX()).toRotationMatrix();
   EXPECT_TRUE(d.X_WL[3].translation().isApprox(Vec3(-0.5, 1, 2)));
   EXPECT_TRUE(d.X_WL[3].linear().isApprox(R3));
   // l4: l3 + R3 (0, 0.5, 0); R3 maps y to Rz(pi) z = z, so (-0.5, 1, 2.5).
@@ -99,7 +107,8 @@ TEST(Kinematics, BasePoseMovesEverything) {
   forward_kinematics(m0, view(q), d0);
   forward_kinematics(m, view(q), d);
   for (int k = 0; k < m.num_links(); ++k)
-    EXPECT_TRUE(d.X_WL[static_cast<std::size_t>(k)].isApprox(X_WB * d0.X_WL[static_cast<std::size_t>(k)]));
+    EXPECT_TRUE(
+        d.X_WL[static_cast<std::size_t>(k)].isApprox(X_WB * d0.X_WL[static_cast<std::size_t>(k)]));
 }
 
 TEST(Kinematics, WrongSizeThrows) {
@@ -189,8 +198,12 @@ void check_against_urdfdom(const std::string& path, int samples) {
   EXPECT_EQ(compared, samples * m.num_links());
 }
 
-TEST(Kinematics, HumanMatchesUrdfdomProduct) { check_against_urdfdom(kHuman, 200); }
-TEST(Kinematics, PandaMatchesUrdfdomProduct) { check_against_urdfdom(kPanda, 500); }
+TEST(Kinematics, HumanMatchesUrdfdomProduct) {
+  check_against_urdfdom(kHuman, 200);
+}
+TEST(Kinematics, PandaMatchesUrdfdomProduct) {
+  check_against_urdfdom(kPanda, 500);
+}
 
 // Ball form: a revolute-form configuration converted with revolute_to_ball gives the same pose
 // of every link the two forms share, and the naive product of the revolute joints is the oracle.
@@ -216,7 +229,8 @@ TEST(Kinematics, HumanBallFormMatchesRevoluteForm) {
     forward_kinematics(rev, view(qr2), dr);
     for (int k = 0; k < ball.num_links(); ++k) {
       const int kr = *rev.find_link(ball.link(k).name);
-      EXPECT_TRUE(dr.X_WL[static_cast<std::size_t>(kr)].isApprox(d.X_WL[static_cast<std::size_t>(k)], 1e-10));
+      EXPECT_TRUE(dr.X_WL[static_cast<std::size_t>(kr)].isApprox(
+          d.X_WL[static_cast<std::size_t>(k)], 1e-10));
     }
     // Within the revolute limits the recovered angles are the original ones (the second Euler
     // solution lies outside the limits for this model unless the middle angle is near +-pi/2).
@@ -281,7 +295,8 @@ TEST(Kinematics, SubsetUpdateEqualsFullSweep) {
     g.to_full(m, view(qg), part.q_full);
     forward_kinematics(m, moving, view(part.q_full), part);
     for (int k = 0; k < m.num_links(); ++k)
-      EXPECT_TRUE(full.X_WL[static_cast<std::size_t>(k)].isApprox(part.X_WL[static_cast<std::size_t>(k)], 1e-14));
+      EXPECT_TRUE(full.X_WL[static_cast<std::size_t>(k)].isApprox(
+          part.X_WL[static_cast<std::size_t>(k)], 1e-14));
   }
 }
 

@@ -1,8 +1,16 @@
 // The OMPL peers on real robots with agp's collision checker: the Panda in MotionBenchMaker's
 // bookshelf_tall scenes (scenarios/panda_bookshelf_tall.yaml) and the human-gazebo right arm
-// with a ball shoulder (scenarios/humanoid_bookshelf_ball.yaml). Paths are re-checked with our
-// checker state by state at a quarter of its edge resolution; the counters prove OMPL checked
+// with a ball shoulder (scenarios/humanoid_bookshelf_ball.yaml). The counters prove OMPL checked
 // with OUR checker.
+//
+// Paths are re-checked state by state with our checker's is_valid (not its edge routine):
+//  - at the checker's own edge samples (t = i/n, n = motion_segments): what OMPL was told is
+//    valid must be valid;
+//  - at a quarter of the edge resolution: OMPL's paths, shortcut until they graze obstacles, do
+//    fail this finer check now and then (a collision between two of the checker's samples).
+//    agp's planners re-validate at that resolution and search on; OMPL cannot, so the peer
+//    reports fine_valid, and the test checks that the report agrees with an independent fine
+//    check (the measured rates are in docs/ompl.md).
 
 #include <gtest/gtest.h>
 
@@ -19,11 +27,15 @@
 namespace agp {
 namespace {
 
-constexpr double kTimeLimit = 5.0;
+// Queries end on an iteration budget (uniform samples; RRTConnect needed at most ~17 000 on these
+// tasks); the time limit only guards against a hang, so that a slow (sanitized, loaded) machine
+// gives the same answers. The assertions are on success and validity, never on time.
+constexpr double kTimeLimit = 20.0;
+constexpr std::uint64_t kIterations = 100000;
 
 ConfigView view(const VecX& v) {
   return ConfigView(v.data(), static_cast<std::size_t>(v.size()));
-}  // generous; the assertions are on success and validity
+}
 
 struct RobotWorld {
   explicit RobotWorld(const std::string& scenario_file)
@@ -45,26 +57,41 @@ struct RobotWorld {
   TaskGenerator generator;
 };
 
-// Waypoints and edges checked state by state at `resolution` with the checker's is_valid (not its
-// edge routine): an independent computation of the path's validity. Returns the first bad
-// edge, or -1.
+// Waypoints and edge states checked one by one with the checker's is_valid. `resolution` 0: at
+// the checker's own edge samples t = i/n, n = motion_segments(a, b); else n = ceil(d /
+// resolution). Returns the first bad edge (i: waypoint i to i+1; a bad waypoint i > 0 reports
+// edge i - 1), or -1.
 int first_bad_edge(const ConfigSpace& space, CollisionChecker& checker, const OmplPeerResult& r,
                    double resolution) {
   std::vector<double> q(static_cast<std::size_t>(space.nq()));
   for (std::size_t w = 0; w < r.num_waypoints(); ++w) {
     if (!space.within_limits(r.waypoint(w), 1e-6) || !checker.is_valid(r.waypoint(w))) {
-      return static_cast<int>(w);
+      return w == 0 ? 0 : static_cast<int>(w) - 1;
     }
   }
   for (std::size_t w = 0; w + 1 < r.num_waypoints(); ++w) {
     const ConfigView a = r.waypoint(w), b = r.waypoint(w + 1);
-    const int n = std::max(1, static_cast<int>(std::ceil(space.distance(a, b) / resolution)));
+    const int n = resolution > 0.0
+                      ? std::max(1, static_cast<int>(std::ceil(space.distance(a, b) / resolution)))
+                      : checker.motion_segments(a, b);
     for (int i = 1; i < n; ++i) {
       space.interpolate(a, b, static_cast<double>(i) / n, q);
       if (!checker.is_valid(q)) return static_cast<int>(w);
     }
   }
   return -1;
+}
+
+// Valid at the checker's own samples; the peer's fine re-validation agrees with ours.
+void expect_valid_path(const ConfigSpace& space, CollisionChecker& checker,
+                       const OmplPeerResult& r) {
+  EXPECT_EQ(first_bad_edge(space, checker, r, 0.0), -1);
+  ASSERT_TRUE(r.fine_validated);
+  const int fine = first_bad_edge(space, checker, r, checker.edge_resolution() / 4.0);
+  EXPECT_EQ(r.fine_valid, fine == -1);
+  if (!r.fine_valid) {
+    EXPECT_EQ(static_cast<int>(r.first_invalid_edge), fine);
+  }
 }
 
 void expect_endpoints(const OmplPeerResult& r, ConfigView start, ConfigView goal) {
@@ -80,6 +107,7 @@ OmplPeerSettings robot_settings() {
   OmplPeerSettings s;
   s.range = 1.0;  // agp's PlannerSettings default
   s.time_limit_s = kTimeLimit;
+  s.max_iterations = kIterations;
   s.seed = 7;
   return s;
 }
@@ -101,7 +129,6 @@ TEST_F(PandaPeers, EachPeerSolvesABookshelfTaskOnOurChecker) {
   ASSERT_TRUE(w.checker.is_valid(view(task.goal)));
   ASSERT_FALSE(w.checker.is_motion_valid(view(task.start), view(task.goal)))
       << "the task must need a search";
-  const double fine = w.checker.edge_resolution() / 4.0;
   for (OmplPeer kind : {OmplPeer::kRRTConnect, OmplPeer::kLightning, OmplPeer::kThunder}) {
     SCOPED_TRACE(std::string(to_string(kind)));
     OmplPlannerPeer peer(kind, w.space, w.checker, robot_settings());
@@ -110,8 +137,7 @@ TEST_F(PandaPeers, EachPeerSolvesABookshelfTaskOnOurChecker) {
     const CollisionCounters after = w.checker.counters();
     ASSERT_EQ(r.status, PlanStatus::kSolved) << r.message;
     expect_endpoints(r, view(task.start), view(task.goal));
-    EXPECT_EQ(first_bad_edge(w.space, w.checker, r, fine), -1);
-    EXPECT_TRUE(r.fine_validated);
+    expect_valid_path(w.space, w.checker, r);
     RecordProperty(std::string(to_string(kind)) + "_fine_valid", r.fine_valid ? 1 : 0);
     // Our checker did the work: its counters moved, and for the single-threaded RRTConnect by
     // exactly what the result reports.
@@ -158,8 +184,8 @@ TEST_F(PandaPeers, StartOrGoalInCollisionAnswersAtOnce) {
     EXPECT_EQ(rs.ompl_state_checks + rs.ompl_motion_checks, 0u);
     const OmplPeerResult rg = peer.solve(view(task.start), bad);
     EXPECT_EQ(rg.status, PlanStatus::kInvalidGoal);
-    EXPECT_EQ(rg.checks.config_checks, 2u);  // start, then goal
-    EXPECT_LT(rs.time_s + rg.time_s, 0.5 * kTimeLimit);
+    EXPECT_EQ(rg.checks.config_checks, 2u);        // start, then goal
+    EXPECT_EQ(rs.iterations + rg.iterations, 0u);  // answered before any search
   }
 }
 
@@ -167,7 +193,6 @@ TEST_F(PandaPeers, StartOrGoalInCollisionAnswersAtOnce) {
 // accumulates in the peer, every answer is valid in ITS task's environment.
 TEST_F(PandaPeers, ExperiencePeersLearnAlongASequence) {
   RobotWorld& w = *world_;
-  const double fine = w.checker.edge_resolution() / 4.0;
   for (OmplPeer kind : {OmplPeer::kLightning, OmplPeer::kThunder}) {
     SCOPED_TRACE(std::string(to_string(kind)));
     OmplPlannerPeer peer(kind, w.space, w.checker, robot_settings());
@@ -180,7 +205,8 @@ TEST_F(PandaPeers, ExperiencePeersLearnAlongASequence) {
       if (r.status != PlanStatus::kSolved) continue;
       ++solved;
       expect_endpoints(r, view(task.start), view(task.goal));
-      EXPECT_EQ(first_bad_edge(w.space, w.checker, r, fine), -1) << "task " << i;
+      SCOPED_TRACE("task " + std::to_string(i));
+      expect_valid_path(w.space, w.checker, r);
       EXPECT_GE(r.experience_size, previous);
       previous = r.experience_size;
     }
@@ -198,7 +224,7 @@ TEST_F(PandaPeers, ExperiencePeersLearnAlongASequence) {
       const OmplPeerResult r = peer.solve(view(task.start), view(task.goal));
       ASSERT_EQ(r.status, PlanStatus::kSolved) << r.message;
       EXPECT_TRUE(r.from_recall);
-      EXPECT_EQ(first_bad_edge(w.space, w.checker, r, fine), -1);
+      expect_valid_path(w.space, w.checker, r);
     }
   }
 }
@@ -210,7 +236,6 @@ TEST(HumanoidBallPeers, RRTConnectAndLightningSolveWithABallShoulder) {
   for (const auto& c : w.space.coordinates()) has_ball = has_ball || c.type == JointType::kBall;
   ASSERT_TRUE(has_ball);
   const Task task = w.task(0);
-  const double fine = w.checker.edge_resolution() / 4.0;
   for (OmplPeer kind : {OmplPeer::kRRTConnect, OmplPeer::kLightning}) {
     SCOPED_TRACE(std::string(to_string(kind)));
     OmplPlannerPeer peer(kind, w.space, w.checker, robot_settings());
@@ -218,7 +243,7 @@ TEST(HumanoidBallPeers, RRTConnectAndLightningSolveWithABallShoulder) {
     ASSERT_EQ(r.status, PlanStatus::kSolved) << r.message;
     expect_endpoints(r, view(task.start), view(task.goal));
     // Every waypoint within the swing-twist limits and collision-free, edges too.
-    EXPECT_EQ(first_bad_edge(w.space, w.checker, r, fine), -1);
+    expect_valid_path(w.space, w.checker, r);
     for (std::size_t i = 0; i < r.num_waypoints(); ++i) {
       EXPECT_TRUE(w.space.within_limits(r.waypoint(i), 1e-6)) << "waypoint " << i;
     }

@@ -13,7 +13,11 @@
 // takes effect before OMPL's first random number generator exists (seed_ompl_once);
 // Lightning and Thunder always run their "from scratch" and "from recall" planners in two
 // threads and always simplify the path; OMPL's RRTConnect exposes no iteration counter (we count
-// the planner's uniform samples instead).
+// the planner's uniform samples instead). Thunder's roadmap caches edge validity forever (the
+// peer drops the cache before every query, since our environment changes between tasks) and
+// inserts states it never checked (its motion validator also checks the first state); its
+// insertion order comes from std::random_device, so it is never reproducible. OMPL cannot
+// repair a path that fails agp's fine re-validation: see OmplPeerResult::fine_valid.
 
 #include <cstdint>
 #include <memory>
@@ -146,6 +150,7 @@ class OmplPlannerPeer {
                   const OmplPeerSettings& settings = {})
       : OmplPlannerPeer(peer, space, CheckerRef(checker), settings) {}
   ~OmplPlannerPeer();
+  // A moved-from peer may only be destroyed or assigned to.
   OmplPlannerPeer(OmplPlannerPeer&&) noexcept;
   OmplPlannerPeer& operator=(OmplPlannerPeer&&) noexcept;
 

@@ -128,6 +128,12 @@ class CollisionChecker {
   // Number of segments n of the edge a-b (>= 1).
   int motion_segments(ConfigView a, ConfigView b) const;
 
+  // Forward kinematics of the sphere model only: every body frame and every sphere centre of
+  // configs.size() / nq configurations, no collision test; eight per kernel run when `batch`.
+  // Returns a checksum of the centres. For benchmarks (the kernel computes sphere centres only
+  // when a broad-phase test asks for them).
+  double sphere_kinematics(std::span<const double> configs, bool batch);
+
   // The slow reference: every contact of the sphere model at q, in double precision from the
   // model's forward kinematics, without broad phase or early exit. Empty iff q is valid (up to
   // float rounding within the numeric margin). For tests, diagnostics and `agp check`.

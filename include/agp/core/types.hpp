@@ -20,4 +20,12 @@ using VecX = Eigen::VectorXd;
 using ConfigView = std::span<const double>;
 using ConfigSpan = std::span<double>;
 
+// Views of an Eigen vector as a configuration (no copy).
+inline ConfigView as_config(const VecX& q) {
+  return {q.data(), static_cast<std::size_t>(q.size())};
+}
+inline ConfigSpan as_config_span(VecX& q) {
+  return {q.data(), static_cast<std::size_t>(q.size())};
+}
+
 }  // namespace agp

@@ -67,27 +67,27 @@ struct AgpSettings {
   AttractorExtractionSettings extraction;
   GuidedPlanningSettings planning;  // includes the RRT-Connect settings and the seed
   ConcisenessSettings conciseness;
-  std::string scenario;  // stored with every task (provenance)
+  std::string scenario;   // stored with every task (provenance)
   void validate() const;  // throws agp::Error naming the field
 };
 
 // What line 4 did with the task.
 enum class InsertDecision : std::uint8_t {
-  kInsertedScratch,   // planned from scratch: stored (priority)
-  kInsertedNovel,     // guided, example far enough: stored
-  kSkippedUnsolved,   // not solved: nothing to store
-  kSkippedSimilar,    // guided, close to its example: not stored (conciseness)
-  kSkippedFull,       // max_entries reached
-  kSkippedReadOnly,   // the database is read-only
-  kFailed,            // the database refused the write (db_error says why); nothing stored
+  kInsertedScratch,  // planned from scratch: stored (priority)
+  kInsertedNovel,    // guided, example far enough: stored
+  kSkippedUnsolved,  // not solved: nothing to store
+  kSkippedSimilar,   // guided, close to its example: not stored (conciseness)
+  kSkippedFull,      // max_entries reached
+  kSkippedReadOnly,  // the database is read-only
+  kFailed,           // the database refused the write (db_error says why); nothing stored
 };
 std::string_view to_string(InsertDecision d);
 
 struct AgpResult {
-  PlannerResult plan;  // of guided planning (or RRT-Connect without an example)
+  PlannerResult plan;    // of guided planning (or RRT-Connect without an example)
   ExampleMatch example;  // line 1; example.found() == false: planned from scratch
   std::int64_t example_id = 0;
-  int example_attractors = 0;    // attractors handed to guided planning
+  int example_attractors = 0;      // attractors handed to guided planning
   AttractorExtraction extraction;  // line 3 (empty when not solved)
   InsertDecision decision = InsertDecision::kSkippedUnsolved;
   std::int64_t inserted_id = 0;
@@ -98,7 +98,8 @@ struct AgpResult {
   bool solved() const { return plan.solved(); }
   bool guided() const { return example.found(); }
   bool inserted() const {
-    return decision == InsertDecision::kInsertedScratch || decision == InsertDecision::kInsertedNovel;
+    return decision == InsertDecision::kInsertedScratch ||
+           decision == InsertDecision::kInsertedNovel;
   }
 };
 
@@ -160,11 +161,12 @@ AgpResult AgpPlanner::plan(C& checker, const Environment& environment, ConfigVie
   const bool usable = query_usable(start, goal);
   if (usable) {
     const auto t0 = Clock::now();
-    obstacles = relevant_obstacles(model_, group_, data_, environment, start, goal,
-                                   database_.frames());
+    obstacles =
+        relevant_obstacles(model_, group_, data_, environment, start, goal, database_.frames());
     result.example = database_.pick(start, goal, obstacles, settings_.comparison);
     if (result.example.found()) {
-      const TaskRecord& ex = database_.index().record(static_cast<std::size_t>(result.example.index));
+      const TaskRecord& ex =
+          database_.index().record(static_cast<std::size_t>(result.example.index));
       result.example_id = ex.id;
       result.example_attractors = ex.num_attractors();
       for (int i = 0; i < ex.num_attractors(); ++i) attractors_.push_back(ex.attractor(i));
@@ -179,14 +181,15 @@ AgpResult AgpPlanner::plan(C& checker, const Environment& environment, ConfigVie
   if (result.plan.solved()) {
     const auto t0 = Clock::now();
     const std::vector<Vec3> p_WE = wrist_path(model_, group_, result.plan.raw_path, data_);
-    result.extraction = extract_attractors(result.plan.raw_path, p_WE, checker, settings_.extraction);
+    result.extraction =
+        extract_attractors(result.plan.raw_path, p_WE, checker, settings_.extraction);
     result.extract_time_s = seconds_since(t0);
   }
 
   // Line 4: DBINSERTTASK under the conciseness rule.
-  result.decision = insertion_decision(result.plan.solved(), result.example, database_.size(),
-                                       database_.writable(), settings_.comparison,
-                                       settings_.conciseness);
+  result.decision =
+      insertion_decision(result.plan.solved(), result.example, database_.size(),
+                         database_.writable(), settings_.comparison, settings_.conciseness);
   if (result.inserted()) {
     insert(result, make_record(start, goal, std::move(obstacles), result.plan.raw_path,
                                result.extraction, result.example));

@@ -103,8 +103,8 @@ AttractorExtraction extract_attractors(const Path& path, std::span<const Vec3> p
                                        const AttractorExtractionSettings& settings) {
   settings.validate();
   AGP_DEMAND(p_WE.size() == path.size(), "attractor extraction: " << p_WE.size()
-                                             << " wrist points for a path of " << path.size()
-                                             << " waypoints");
+                                                                  << " wrist points for a path of "
+                                                                  << path.size() << " waypoints");
   AttractorExtraction out;
   const std::size_t n = path.size();
   if (n < 2) {
@@ -135,7 +135,6 @@ AttractorExtraction extract_attractors(const Path& path, std::span<const Vec3> p
 
 // The end-effector (tool frame origin) position at every waypoint of a group path, by forward
 // kinematics (`data` is scratch).
-std::vector<Vec3> wrist_path(const Model& model, const Group& group, const Path& path,
-                             Data& data);
+std::vector<Vec3> wrist_path(const Model& model, const Group& group, const Path& path, Data& data);
 
 }  // namespace agp

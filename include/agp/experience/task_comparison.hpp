@@ -125,16 +125,15 @@ std::ptrdiff_t pick_example_linear(const S& space, ConfigView c_init, ConfigView
   std::ptrdiff_t best = -1;
   double best_d = settings.max_distance;
   for (std::size_t i = 0; i < examples.size(); ++i) {
-    const double d =
-        task_distance(space, c_init, c_goal, obstacles, examples[i], settings).total;
+    const double d = task_distance(space, c_init, c_goal, obstacles, examples[i], settings).total;
     if (!(d <= best_d)) continue;
-    if (best >= 0 && d == best_d &&
-        examples[i].id >= examples[static_cast<std::size_t>(best)].id)
+    if (best >= 0 && d == best_d && examples[i].id >= examples[static_cast<std::size_t>(best)].id)
       continue;
     best = static_cast<std::ptrdiff_t>(i);
     best_d = d;
   }
-  if (best_distance != nullptr) *best_distance = best >= 0 ? best_d : std::numeric_limits<double>::infinity();
+  if (best_distance != nullptr)
+    *best_distance = best >= 0 ? best_d : std::numeric_limits<double>::infinity();
   return best;
 }
 

@@ -38,11 +38,11 @@ namespace agp {
 
 // What DBPICKTASK found.
 struct ExampleMatch {
-  std::ptrdiff_t index = -1;  // into TaskIndex::records(), -1: no example within max_distance
-  std::int64_t id = 0;        // the example's row id
-  TaskDistance distance;      // its distance to the query (total = +inf when none)
-  std::size_t scanned = 0;    // tasks whose lower bound was computed
-  std::size_t evaluated = 0;  // tasks whose exact configuration distance was computed
+  std::ptrdiff_t index = -1;      // into TaskIndex::records(), -1: no example within max_distance
+  std::int64_t id = 0;            // the example's row id
+  TaskDistance distance;          // its distance to the query (total = +inf when none)
+  std::size_t scanned = 0;        // tasks whose lower bound was computed
+  std::size_t evaluated = 0;      // tasks whose exact configuration distance was computed
   std::size_t visited_nodes = 0;  // kd-tree nodes visited
   bool found() const { return index >= 0; }
 };
@@ -112,7 +112,7 @@ class TaskIndex {
   int build_node(std::vector<std::uint32_t>& order, const std::vector<double>& points,
                  const std::vector<double>& features, std::uint32_t begin, std::uint32_t end,
                  int depth);
-  double node_bound(int node, const Query& q) const;
+  double node_bound(int node, const Query& q, double limit) const;
   void scan(const Slots& slots, std::size_t slot, const Query& q, ExampleMatch& best) const;
 
   ConfigSpace space_;

@@ -38,9 +38,9 @@ struct Scenario {
   std::string description;
   std::string source;  // path of the file
   std::string urdf_path;
-  std::string srdf_path;  // empty if none
-  Model model;            // with the scenario's base pose
-  Group group;            // includes the end effector and the held posture
+  std::string srdf_path;    // empty if none
+  Model model;              // with the scenario's base pose
+  Group group;              // includes the end effector and the held posture
   Environment environment;  // obstacles at their nominal poses
   std::optional<AttachedObject> attached;
   CollisionSettings collision;
@@ -62,9 +62,10 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& source_
 // Draws the tasks of a scenario. Keeps a collision checker, a configuration space and
 // kinematics workspaces, so that drawing many tasks costs only the sampling. Task `index` of
 // the sequence drawn with `seed` depends only on (scenario, seed, index) through
-// Rng::derive(seed, index): any task can be regenerated alone, bit for bit. The scenario must
-// outlive the generator. Failures (no free configuration within the attempt budget, an IK
-// target never reached, a fixed start in collision) throw agp::Error naming the task and key.
+// Rng::derive(seed, index): any task can be regenerated alone, bit for bit (the generator's
+// caches never change a result). It keeps its own copy of the scenario. Failures (no free
+// configuration within the attempt budget, an IK target never reached, a fixed start in
+// collision) throw agp::Error naming the file, the task and the key.
 class TaskGenerator {
  public:
   explicit TaskGenerator(const Scenario& scenario);

@@ -65,10 +65,10 @@ struct QuerySpec {
   bool has_orientation = false;
   Quat R_FT = Quat::Identity();
   double orientation_tolerance = 0.0;
-  double position_tolerance = 1e-3;     // metres, IK convergence
-  double angle_tolerance = 1e-2;        // radians, IK convergence (with an orientation)
-  int ik_restarts = 10;                 // IK runs from random seeds per drawn target
-  int ik_iterations = 200;              // iterations per IK run
+  double position_tolerance = 1e-3;  // metres, IK convergence
+  double angle_tolerance = 1e-2;     // radians, IK convergence (with an orientation)
+  int ik_restarts = 10;              // IK runs from random seeds per drawn target
+  int ik_iterations = 200;           // iterations per IK run
   // kRandomFree: configurations drawn; kEeTarget: targets drawn. Then the task fails with an
   // error naming `key`.
   int max_attempts = 1000;
@@ -113,12 +113,12 @@ struct PlacedObstacle {
 // `pivot` followed by a translation, both uniform in their ranges.
 //   X_WF' = Translation(t) * Translation(pivot) * Rz(yaw) * Translation(-pivot) * X_WF
 struct ObstacleMotion {
-  std::string key;  // e.g. "tasks.obstacle_motion[1]"
-  int frame = -1;                // the frame moved, or -1 and `obstacles`
-  std::vector<int> obstacles;    // indices into TaskGeneratorSpec::obstacles
-  Box3 translation;              // metres, along the axes of `translation_frame`
-  int translation_frame = -1;    // -1: world axes; else a frame's axes at its pose in the task
-  double yaw_lower = 0.0;        // radians
+  std::string key;             // e.g. "tasks.obstacle_motion[1]"
+  int frame = -1;              // the frame moved, or -1 and `obstacles`
+  std::vector<int> obstacles;  // indices into TaskGeneratorSpec::obstacles
+  Box3 translation;            // metres, along the axes of `translation_frame`
+  int translation_frame = -1;  // -1: world axes; else a frame's axes at its pose in the task
+  double yaw_lower = 0.0;      // radians
   double yaw_upper = 0.0;
   // World point the yaw turns about. Default (pivot_given false): the frame's nominal origin,
   // or the centroid of the obstacles' positions in the task (after their frames moved).

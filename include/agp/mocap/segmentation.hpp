@@ -10,9 +10,9 @@
 //  1. instantaneous constraints and their types (constraints.hpp);
 //  2. runs of one type: a run absorbs up to B consecutive constraints of other types (B =
 //     stationary_buffer, T_bu, R_bu, max(T_bu, R_bu) for stationary, translation, rotation, free);
-//  3. patterned motion inside translation / rotation / free runs: the points (translation vectors
-//     t, rotation axes d) are tracked by a line through the origin as in LineTracking (2.3.2); more
-//     than T_bu (R_bu) consecutive points farther than T_lf (R_lf) from it end the motion;
+//  3. patterned motion inside translation / rotation / free runs (pattern.hpp): the points
+//     (translation vectors t, rotation axes d) are tracked by a line as in LineTracking (2.3.2);
+//     more than T_bu (R_bu) consecutive points farther than T_lf (R_lf) from it end the motion;
 //  4. merging: neighbours of one category are joined unless that would join two different
 //     patterned motions, and segments shorter than min_segment_s are absorbed.
 

@@ -30,7 +30,7 @@ class ConfigSpace {
  public:
   struct Coordinate {  // one group joint
     JointType type;
-    int offset;  // in the group configuration
+    int offset;           // in the group configuration
     double lower, upper;  // 1-DoF limits
     BallLimits ball;
     double weight = 1.0;

@@ -12,8 +12,8 @@
 namespace agp {
 
 struct EndEffector {
-  std::string name;             // e.g. "right_hand"
-  int link = -1;                // link index, e.g. of "RightHand"
+  std::string name;              // e.g. "right_hand"
+  int link = -1;                 // link index, e.g. of "RightHand"
   Iso3 X_LT = Iso3::Identity();  // tool frame in the link frame
 };
 

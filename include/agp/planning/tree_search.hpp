@@ -277,7 +277,7 @@ class QueryRecorder {
     result_.status = PlanStatus::kSolved;
     result_.raw_path = raw;
     result_.raw_length = path_length(space, raw);
-    if (settings.simplify) {
+    if (settings.simplify && raw.size() > 2) {  // a single edge is already as short as it gets
       SimplifyOutcome s = simplify_path(space, checker, raw, settings.simplification,
                                         fine_resolution, Rng::derive(settings.seed, 1).next());
       AGP_ASSERT(s.valid, "simplification returned a path that fails re-validation");
