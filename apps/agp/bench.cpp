@@ -32,6 +32,7 @@ struct BenchOptions {
   std::string planners = "rrtconnect,agp";
   std::string out;
   std::string command;
+  std::vector<std::string> agp_settings;  // --agp KEY=VALUE
   bool quiet = false;
 };
 
@@ -93,6 +94,7 @@ int run_bench(const BenchOptions& o) {
     po.time_limit_s = o.time_limit_s;
     po.max_iterations = o.max_iterations;
     po.range = o.range;
+    po.agp_settings = o.agp_settings;
     po.db_path = (std::filesystem::path(o.out) / "agp_tasks.db").string();
     po.fresh_db = true;
     po.durable_db = false;  // WAL + synchronous=NORMAL: consistent, no fsync per insert
@@ -113,15 +115,15 @@ int run_bench(const BenchOptions& o) {
       r.iterations = q.iterations;
       r.path_length_joint = q.path_length_joint;
       if (q.status == PlanStatus::kSolved)
-        r.path_length_ee_m = end_effector_path_length(scenario, checker.space(), q.path,
-                                                      checker.edge_resolution());
+        r.path_length_ee_m =
+            end_effector_path_length(scenario, checker.space(), q.path, checker.edge_resolution());
       r.db_entries = q.db_entries;
       r.used_example = q.used_example;
       run.records.push_back(r);
       if (q.status == PlanStatus::kInvalidStart || q.status == PlanStatus::kInvalidGoal ||
           q.status == PlanStatus::kInvalidInput)
-        std::cerr << "\nagp bench: " << name << " task " << i << ": " << to_string(q.status)
-                  << ": " << q.message << "\n";
+        std::cerr << "\nagp bench: " << name << " task " << i << ": " << to_string(q.status) << ": "
+                  << q.message << "\n";
       progress(name, i + 1, n, tty);
     }
   }
@@ -142,10 +144,13 @@ int run_bench(const BenchOptions& o) {
 void add_bench_command(CLI::App& app, Runner& run, const std::string& command_line) {
   auto o = std::make_shared<BenchOptions>();
   o->command = command_line;
-  auto* sub = app.add_subcommand(
-      "bench", "Run the same task sequence with several planners and write summary.json, "
-               "tasks.csv, report.md and time_per_task.svg");
-  sub->add_option("--scenario", o->scenario, "Scenario file (YAML)")->required()->check(CLI::ExistingFile);
+  auto* sub =
+      app.add_subcommand("bench",
+                         "Run the same task sequence with several planners and write summary.json, "
+                         "tasks.csv, report.md and time_per_task.svg");
+  sub->add_option("--scenario", o->scenario, "Scenario file (YAML)")
+      ->required()
+      ->check(CLI::ExistingFile);
   sub->add_option("--tasks", o->tasks, "Number of consecutive tasks (default: the scenario's)");
   sub->add_option("--seed", o->seed, "Task sequence seed (default: the scenario's)")
       ->each([o](const std::string&) { o->seed_given = true; });
@@ -156,6 +161,9 @@ void add_bench_command(CLI::App& app, Runner& run, const std::string& command_li
   for (const auto& p : known_planners()) help += " " + p;
   sub->add_option("--planners", o->planners, help);
   sub->add_option("--out", o->out, "Output folder")->required();
+  std::string agp_help = "AGP setting KEY=VALUE (repeatable). Keys:";
+  for (const auto& [key, what] : agp_setting_keys()) agp_help += "\n  " + key + ": " + what;
+  sub->add_option("--agp", o->agp_settings, agp_help);
   sub->add_flag("--quiet", o->quiet, "No progress bar");
   sub->callback([&run, o] { run = [o] { return run_bench(*o); }; });
 }

@@ -12,10 +12,11 @@ namespace agp::cli {
 // errors are reported uniformly (agp::Error -> "agp: error: ..." and exit code 2).
 using Runner = std::function<int()>;
 
-void add_check_command(CLI::App& app, Runner& run);  // check.cpp
-void add_model_command(CLI::App& app, Runner& run);  // model.cpp
-void add_mocap_command(CLI::App& app, Runner& run);  // mocap.cpp
-void add_plan_command(CLI::App& app, Runner& run);   // plan.cpp
+void add_check_command(CLI::App& app, Runner& run);   // check.cpp
+void add_model_command(CLI::App& app, Runner& run);   // model.cpp
+void add_mocap_command(CLI::App& app, Runner& run);   // mocap.cpp
+void add_plan_command(CLI::App& app, Runner& run);    // plan.cpp
+void add_report_command(CLI::App& app, Runner& run);  // report.cpp
 // `command_line` is recorded in the result files.
 void add_bench_command(CLI::App& app, Runner& run, const std::string& command_line);  // bench.cpp
 

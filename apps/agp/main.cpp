@@ -19,6 +19,7 @@ int main(int argc, char** argv) {
   agp::cli::add_model_command(app, run);
   agp::cli::add_mocap_command(app, run);
   agp::cli::add_plan_command(app, run);
+  agp::cli::add_report_command(app, run);
   std::string command_line = "agp";
   for (int i = 1; i < argc; ++i) command_line += std::string(" ") + argv[i];
   agp::cli::add_bench_command(app, run, command_line);

@@ -5,12 +5,13 @@
 #include <cstdint>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "agp/collision/collision_checker.hpp"
+#include "agp/core/status.hpp"
 #include "agp/io/scenario.hpp"
 #include "agp/planning/path.hpp"
-#include "agp/core/status.hpp"
 
 namespace agp::cli {
 
@@ -32,10 +33,16 @@ struct PlannerOptions {
   double time_limit_s = 5.0;
   std::uint64_t max_iterations = 0;
   double range = 1.0;
-  std::string db_path;      // agp: SQLite file ("" or ":memory:" for a transient database)
-  bool fresh_db = false;    // agp: delete the file first (benchmarks start from empty)
-  bool durable_db = true;   // agp: synchronous=FULL
+  std::string db_path;     // agp: SQLite file ("" or ":memory:" for a transient database)
+  bool fresh_db = false;   // agp: delete the file first (benchmarks start from empty)
+  bool durable_db = true;  // agp: synchronous=FULL
+  // agp: KEY=VALUE overrides of AgpSettings (see agp_setting_keys()), e.g. for the sensitivity
+  // table of docs/benchmarks.md.
+  std::vector<std::string> agp_settings;
 };
+
+// The KEY=VALUE names accepted in PlannerOptions::agp_settings, with what each sets.
+std::vector<std::pair<std::string, std::string>> agp_setting_keys();
 
 class QueryPlanner {
  public:

@@ -41,6 +41,7 @@ namespace {
 void collect(const Environment& environment, const Iso3& X_WF, const ObstacleFrameSettings& s,
              std::vector<LocalObstacle>& out) {
   const Iso3 X_FW = X_WF.inverse();
+  std::vector<std::pair<double, LocalObstacle>> in_range;
   for (const Obstacle& o : environment.obstacles) {
     const Vec3 p_WO = o.geometry.X_LG.translation();
     const Vec3 p_FO =
@@ -48,8 +49,18 @@ void collect(const Environment& environment, const Iso3& X_WF, const ObstacleFra
     const double r = bounding_radius(o.geometry);
     // In range when the gap between the frame origin and the obstacle's bounding sphere is at
     // most `range`: a large table whose centre is far but whose edge is at hand is relevant.
-    if (p_FO.norm() - r <= s.range) out.push_back(LocalObstacle{o.name, p_FO, r});
+    const double gap = p_FO.norm() - r;
+    if (gap <= s.range) in_range.emplace_back(gap, LocalObstacle{o.name, p_FO, r});
   }
+  // Over the cap: the nearest max_per_frame by gap, nearest first (stable, so ties keep the
+  // environment's order and the selection is deterministic). Otherwise the environment's order.
+  const auto cap = static_cast<std::size_t>(s.max_per_frame);
+  if (cap > 0 && in_range.size() > cap) {
+    std::stable_sort(in_range.begin(), in_range.end(),
+                     [](const auto& a, const auto& b) { return a.first < b.first; });
+    in_range.resize(cap);
+  }
+  for (auto& entry : in_range) out.push_back(std::move(entry.second));
 }
 
 }  // namespace

@@ -677,6 +677,7 @@ TaskDatabase::TaskDatabase(const std::string& path, const ConfigSpace& space,
           {"nq", std::to_string(signature_.nq)},
           {"obstacle_frame", std::string(to_string(options_.frames.frame))},
           {"obstacle_range", format_range(options_.frames.range)},
+          {"obstacle_max_per_frame", std::to_string(options_.frames.max_per_frame)},
           {"created_at", utc_now_iso8601()},
           {"created_by", std::string("agp ") + kVersion},
       };
@@ -732,13 +733,17 @@ TaskDatabase::TaskDatabase(const std::string& path, const ConfigSpace& space,
   }
   const std::string their_frame = get("obstacle_frame");
   const std::string their_range = get("obstacle_range");
+  const std::string their_cap = get("obstacle_max_per_frame");
   if (their_frame != to_string(options_.frames.frame) ||
-      their_range != format_range(options_.frames.range)) {
+      their_range != format_range(options_.frames.range) ||
+      their_cap != std::to_string(options_.frames.max_per_frame)) {
     AGP_THROW("task database '" << file << "' stores obstacles in frame " << their_frame
-                                << " with range " << their_range << " m, not in frame "
+                                << " with range " << their_range << " m, at most " << their_cap
+                                << " per frame, not in frame "
                                 << to_string(options_.frames.frame) << " with range "
-                                << format_range(options_.frames.range)
-                                << " m; use the same settings or another database");
+                                << format_range(options_.frames.range) << " m, at most "
+                                << options_.frames.max_per_frame
+                                << " per frame; use the same settings or another database");
   }
 
   if (!options_.read_only && !memory) {

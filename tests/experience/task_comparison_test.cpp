@@ -222,6 +222,30 @@ TEST(RelevantObstacles, RangeUsesTheBoundingSphereAndTheToolPoseFrame) {
   EXPECT_TRUE(lq.init[0].p_FO.isApprox(Vec3(0, 0.3, 0)));
 }
 
+TEST(RelevantObstacles, AtMostMaxPerFrameNearestByGap) {
+  // Six spheres in range at gaps 0.05 .. 0.30 m, listed out of order.
+  Environment env;
+  const double gaps[] = {0.30, 0.05, 0.20, 0.10, 0.25, 0.15};
+  for (int i = 0; i < 6; ++i) {
+    const double g = gaps[i];
+    env.obstacles.push_back(sphere("s" + std::to_string(i), Vec3(g + 0.1, 0, 0), 0.1));
+  }
+  ObstacleFrameSettings frames;
+  frames.range = 0.5;
+  frames.max_per_frame = 3;
+  const LocalObstacles lo = relevant_obstacles(env, Iso3::Identity(), Iso3::Identity(), frames);
+  ASSERT_EQ(lo.init.size(), 3u);
+  EXPECT_EQ(lo.init[0].name, "s1");  // gap 0.05
+  EXPECT_EQ(lo.init[1].name, "s3");  // gap 0.10
+  EXPECT_EQ(lo.init[2].name, "s5");  // gap 0.15
+  EXPECT_EQ(lo.goal, lo.init);
+  frames.max_per_frame = 0;  // no cap: all six, in the environment's order
+  const LocalObstacles all = relevant_obstacles(env, Iso3::Identity(), Iso3::Identity(), frames);
+  ASSERT_EQ(all.init.size(), 6u);
+  frames.max_per_frame = -1;
+  EXPECT_THROW(frames.validate(), Error);
+}
+
 TEST(BoundingRadius, EveryPrimitive) {
   Geometry g;
   g.type = GeometryType::kSphere;

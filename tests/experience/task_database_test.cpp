@@ -262,10 +262,11 @@ TEST_F(TaskDatabaseTest, OtherSchemaVersionIsRefused) {
   TempDir dir;
   const std::string file = dir.file("v.db");
   { TaskDatabase db(file, space, signature); }
-  raw_exec(file, "PRAGMA user_version = 2");
+  const std::string newer = std::to_string(TaskDatabase::kSchemaVersion + 1);
+  raw_exec(file, "PRAGMA user_version = " + newer);
   const std::string e = error_of([&] { TaskDatabase db(file, space, signature); });
   EXPECT_NE(e.find(file), std::string::npos) << e;
-  EXPECT_NE(e.find("schema version 2"), std::string::npos) << e;
+  EXPECT_NE(e.find("schema version " + newer), std::string::npos) << e;
   EXPECT_NE(e.find("newer"), std::string::npos) << e;
   raw_exec(file, "PRAGMA user_version = 0");
   EXPECT_THROW(TaskDatabase(file, space, signature), Error);

@@ -42,6 +42,13 @@ struct ObstacleFrameSettings {
   // Panda's reach, so obstacles the arm can touch on its way out of c_init (or into c_goal)
   // count, and furniture across the room does not (figure 2.2's obstacle B).
   double range = 0.5;
+  // At most this many obstacles per frame, the nearest by gap (0: no cap). Which obstacles are
+  // relevant is a choice the thesis leaves open; its scenes had three. In a cluttered scene
+  // (a 22-box bookshelf) every board and book in reach would otherwise enter the sum of 2.3.3,
+  // so the obstacle term, and with it the meaning of the similarity threshold, would grow with
+  // the clutter rather than with how much the surroundings of the hand changed. Default 4: the
+  // few surfaces closest to the hand, which shape the path's start and end.
+  int max_per_frame = 4;
   void validate() const;  // throws agp::Error naming the field and value
   bool operator==(const ObstacleFrameSettings&) const = default;
 };

@@ -1,0 +1,199 @@
+#!/usr/bin/env python3
+"""Regenerates the measured blocks of docs/benchmarks.md from the project's own benchmarks.
+
+Every block between `<!-- generated: NAME -->` and `<!-- end: NAME -->` is replaced by tables
+made from the outputs of the command shown in the block (Google Benchmark JSON or `agp bench`
+result folders turned into tables by `agp report`). Nothing in a block is typed by hand; the
+prose around the blocks interprets them.
+
+    python3 scripts/update_benchmarks.py                 # every block
+    python3 scripts/update_benchmarks.py collision mocap # some blocks
+    AGP_TASKS=50 python3 scripts/update_benchmarks.py planning   # a quicker planning run
+
+Blocks: collision kinematics mocap taskdb nn planning sensitivity. Run from a release build
+(`bash scripts/build.sh release`); the tools are taken from build/bin.
+"""
+
+import datetime
+import json
+import os
+import platform
+import re
+import subprocess
+import sys
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+BIN = os.path.join(ROOT, os.environ.get("AGP_BUILD", "build"), "bin")
+DOC = os.path.join(ROOT, "docs", "benchmarks.md")
+OUT = os.path.join(ROOT, os.environ.get("AGP_BUILD", "build"), "benchmarks")
+TASKS = int(os.environ.get("AGP_TASKS", "200"))
+MIN_TIME = os.environ.get("AGP_MIN_TIME", "1")
+
+
+def machine():
+    model = "unknown CPU"
+    try:
+        with open("/proc/cpuinfo") as f:
+            for line in f:
+                if line.startswith("model name"):
+                    model = line.split(":", 1)[1].strip()
+                    break
+    except OSError:
+        pass
+    return f"{model}, {os.cpu_count()} logical cores, {platform.system()} {platform.release()}"
+
+
+def git_sha():
+    try:
+        return subprocess.run(["git", "-C", ROOT, "describe", "--always", "--dirty", "--abbrev=12"],
+                              capture_output=True, text=True, check=True).stdout.strip()
+    except (OSError, subprocess.CalledProcessError):
+        return "unknown"
+
+
+def stamp(commands):
+    lines = [f"Measured {datetime.date.today().isoformat()} on {machine()}, git {git_sha()}, "
+             "release build, one thread. Commands:", ""]
+    lines += ["    " + c for c in commands]
+    return "\n".join(lines) + "\n"
+
+
+def run(cmd):
+    print("+", " ".join(cmd), file=sys.stderr, flush=True)
+    return subprocess.run(cmd, cwd=ROOT, check=True, capture_output=True, text=True).stdout
+
+
+def short(cmd):
+    return " ".join(os.path.relpath(c, ROOT) if c.startswith(ROOT) else c for c in cmd)
+
+
+def si(v):
+    for unit, scale in (("G", 1e9), ("M", 1e6), ("k", 1e3)):
+        if abs(v) >= scale:
+            return f"{v / scale:.3g} {unit}"
+    return f"{v:.3g}"
+
+
+def gbench_block(binary, extra=(), note=""):
+    os.makedirs(OUT, exist_ok=True)
+    cmd = [os.path.join(BIN, binary), f"--benchmark_min_time={MIN_TIME}",
+           "--benchmark_repetitions=3", "--benchmark_report_aggregates_only=true",
+           "--benchmark_format=json", *extra]
+    data = json.loads(run(cmd))
+    with open(os.path.join(OUT, binary + ".json"), "w") as f:
+        json.dump(data, f, indent=1)
+    rows = [b for b in data["benchmarks"] if b.get("aggregate_name", "median") == "median"]
+    skip = {"name", "run_name", "run_type", "repetitions", "repetition_index", "threads",
+            "iterations", "real_time", "cpu_time", "time_unit", "family_index",
+            "per_family_instance_index", "aggregate_name", "aggregate_unit", "items_per_second",
+            "label", "bytes_per_second", "error_occurred", "error_message"}
+    out = ["| benchmark | CPU time | items/s (CPU) | counters |", "|---|---:|---:|---|"]
+    for b in rows:
+        counters = ", ".join(f"{k} {si(v)}" for k, v in b.items()
+                             if k not in skip and isinstance(v, (int, float)))
+        label = b.get("label", "")
+        name = b["run_name"] if "run_name" in b else b["name"]
+        ips = si(b["items_per_second"]) if "items_per_second" in b else "-"
+        out.append(f"| `{name}`{' ' + label if label else ''} | {b['cpu_time']:.4g} "
+                   f"{b['time_unit']} | {ips} | {counters} |")
+    return stamp([short(cmd)]) + note + "\nMedian of 3 repetitions.\n\n" + "\n".join(out) + "\n"
+
+
+def bench_dirs(scenarios, planners, extra=(), tag=""):
+    dirs, cmds = [], []
+    for s in scenarios:
+        d = os.path.join(OUT, (tag + "_" if tag else "") + s)
+        cmd = [os.path.join(BIN, "agp"), "bench", "--scenario", f"scenarios/{s}.yaml", "--tasks",
+               str(TASKS), "--seed", "1", "--time-limit", "5", "--planners", planners, "--out", d,
+               "--quiet", *extra]
+        run(cmd)
+        dirs.append(d)
+        cmds.append(short(cmd))
+    return dirs, cmds
+
+
+THESIS = ["thesis_a", "thesis_b", "thesis_c", "thesis_d"]
+ALL = "rrtconnect,agp,ompl-rrtconnect,ompl-lightning,ompl-thunder"
+
+
+def planning_block():
+    dirs, cmds = bench_dirs(THESIS + ["unstructured", "humanoid_bookshelf"], ALL)
+    thesis = run([os.path.join(BIN, "agp"), "report", "--thesis", *dirs[:4]])
+    full = run([os.path.join(BIN, "agp"), "report", *dirs])
+    strip = lambda text: text.split("\nMachine:")[0].rstrip() + "\n"
+    return (stamp(cmds + ["build/bin/agp report [--thesis] <the folders above>"]) +
+            "\n#### Table 2.1, thesis beside ours\n\n" + strip(thesis) +
+            "\n#### Every planner\n\n" + strip(full))
+
+
+# The main settings the thesis leaves open (docs/agp.md), each varied alone around the default.
+SENSITIVITY = [
+    ("max_distance", ["1", "2", "4", "8", "1e9"]),
+    ("h2", ["0", "1", "4", "16"]),
+    ("max_per_frame", ["1", "4", "0"]),
+    ("threshold1", ["0.3", "1", "3"]),
+    ("threshold2", ["0.1", "0.25", "0.5"]),
+    ("radius_factor", ["1.2", "1.5", "2.5"]),
+    ("line_tolerance", ["0.005", "0.02", "0.08"]),
+]
+SENSITIVITY_SCENARIO = os.environ.get("AGP_SENSITIVITY_SCENARIO", "thesis_a")
+
+
+def sensitivity_block():
+    base, cmds = bench_dirs([SENSITIVITY_SCENARIO], "rrtconnect,agp", tag="sens_base")
+    with open(os.path.join(base[0], "summary.json")) as f:
+        ref = {p["planner"]: p for p in json.load(f)["planners"]}
+    rrt = ref["rrtconnect"]["total_time_s"]
+    rows = ["| setting | value | AGP total s | AGP / RRT-Connect | success | median ms | p99 ms | "
+            "checks/task | DB entries |", "|---|---:|---:|---:|---:|---:|---:|---:|---:|"]
+    for key, values in SENSITIVITY:
+        for v in values:
+            d, c = bench_dirs([SENSITIVITY_SCENARIO], "agp", extra=["--agp", f"{key}={v}"],
+                              tag=f"sens_{key}_{v}")
+            cmds += c
+            with open(os.path.join(d[0], "summary.json")) as f:
+                p = json.load(f)["planners"][0]
+            rows.append(f"| {key} | {v} | {p['total_time_s']:.3f} | "
+                        f"{p['total_time_s'] / rrt:.2f} | {100 * p['success_rate']:.1f} % | "
+                        f"{p['median_ms']:.2f} | {p['p99_ms']:.2f} | "
+                        f"{p['mean_collision_checks']:.0f} | {p['db_entries']} |")
+    note = (f"\nScenario {SENSITIVITY_SCENARIO}, {TASKS} tasks, seed 1. RRT-Connect in the same "
+            f"run: {rrt:.3f} s total. Each row changes one setting from its default.\n\n")
+    return stamp(cmds[:2] + ["... one run per row, --agp KEY=VALUE"]) + note + "\n".join(rows) + "\n"
+
+
+BLOCKS = {
+    "collision": lambda: gbench_block("collision_bench"),
+    "kinematics": lambda: gbench_block("kinematics_bench"),
+    "mocap": lambda: gbench_block("mocap_bench"),
+    "taskdb": lambda: gbench_block("task_database_bench"),
+    "nn": lambda: gbench_block("nearest_neighbors_bench"),
+    "planning": planning_block,
+    "sensitivity": sensitivity_block,
+}
+
+
+def replace_block(text, name, body):
+    pattern = re.compile(rf"(<!-- generated: {name} -->\n).*?(<!-- end: {name} -->)", re.S)
+    if not pattern.search(text):
+        sys.exit(f"update_benchmarks: docs/benchmarks.md has no block '{name}' "
+                 f"(<!-- generated: {name} --> ... <!-- end: {name} -->)")
+    return pattern.sub(lambda m: m.group(1) + body + m.group(2), text)
+
+
+def main():
+    names = sys.argv[1:] or list(BLOCKS)
+    for n in names:
+        if n not in BLOCKS:
+            sys.exit(f"update_benchmarks: unknown block '{n}'; known: {' '.join(BLOCKS)}")
+    for n in names:
+        body = BLOCKS[n]()
+        with open(DOC) as f:
+            text = f.read()
+        with open(DOC, "w") as f:
+            f.write(replace_block(text, n, body))  # after each block: a long run keeps progress
+        print(f"update_benchmarks: block '{n}' written", file=sys.stderr)
+
+
+if __name__ == "__main__":
+    main()
