@@ -34,6 +34,10 @@ TEST(AgpScenario, HumanoidBookshelfSequenceWithAFileDatabase) {
   settings.scenario = sc.name;
   settings.planning.planner.time_limit_s = 0.0;
   settings.planning.planner.max_iterations = 20000;
+  // The bookshelf's goals spread over two compartments and free postures, so under the default
+  // threshold (2.0) few of 16 tasks are close enough to reuse one another (6 of 100 measured).
+  // This test is about reuse across a reopened file, so it widens the threshold.
+  settings.comparison.max_distance = 6.0;
   int solved = 0, guided = 0;
   std::vector<std::size_t> entries;
   std::vector<std::int64_t> examples;

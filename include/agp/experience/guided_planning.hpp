@@ -28,6 +28,14 @@
 //    tree's root (c_goal for the start tree, c_init for the goal tree), the end of the path the
 //    attractors describe; then it samples uniformly. AfterLastAttractor::kUniform goes uniform
 //    at once.
+//  * Uniform phase (the thesis does not say which bidirectional RRT runs once a tree samples
+//    uniformly): with `connect_when_uniform` (default), an iteration that sampled uniformly
+//    (radius past threshold1, or attractors exhausted) is an RRT-Connect iteration: after the
+//    EXTEND of line 14 the other tree CONNECTs greedily towards the new node. Algorithm 2 taken
+//    literally would then be an extend-extend RRT with only line 11's bridge test, slower than
+//    the RRT-Connect AGP is compared with, so a misleading example would cost more than none
+//    (measured, 200 tasks, max_distance 8 / 16: thesis_c 20405 -> 15179 mean checks,
+//    thesis_d 27948 -> 4306 with one timeout fewer).
 //  * An empty attractor list is plain RRT-Connect (line 2).
 // Found paths are re-validated at the fine resolution and post-processed as RRT-Connect's
 // (agp/planning/tree_search.hpp); the raw path is kept for attractor extraction (thesis 2.4).
@@ -63,6 +71,7 @@ struct GuidedPlanningSettings {
   double threshold1 = 1.0;        // radius above which sampling is uniform (line 17)
   double threshold2 = 0.25;       // attractor reached: next attractor (line 22)
   AfterLastAttractor after_last = AfterLastAttractor::kOtherRoot;
+  bool connect_when_uniform = true;  // uniform-phase iterations are RRT-Connect's (see above)
 
   std::string problem() const {
     std::ostringstream os;
@@ -172,7 +181,8 @@ PlannerResult guided_plan(const S& space, C& checker, ConfigView start, ConfigVi
     const int t2 = 1 - t1;
     internal::TreeGuide& g = guide[t1];
     // Line 8: c_rand <- SAMPLE(a1, radius1).
-    if (!g.active() || g.radius == kInf) {
+    const bool uniform = !g.active() || g.radius == kInf;
+    if (uniform) {
       space.sample_uniform(rng, c_rand);
     } else if (g.radius == 0.0) {
       const ConfigView a = g.attractor();
@@ -210,6 +220,33 @@ PlannerResult guided_plan(const S& space, C& checker, ConfigView start, ConfigVi
     // Line 14: c_exp <- NODEEXPANSION(c1, c_rand, e).
     const ExtendResult exp = extend(space, checker, ws.trees[t1], ws.nearest[t1], c1,
                                     ConfigView(c_rand), ps.range, q_new);
+    if (uniform && settings.connect_when_uniform && exp.status != ExtendStatus::kTrapped) {
+      // Uniform phase: RRT-Connect's CONNECT of the other tree towards the new node.
+      ws.q_scratch.assign(ws.trees[t1].config(exp.node).begin(),
+                          ws.trees[t1].config(exp.node).end());
+      const ConfigView target(ws.q_scratch);
+      const Neighbor near2 = ws.nearest[t2].nearest(ws.trees[t2], target);
+      const std::size_t before = ws.trees[t2].size();
+      const ExtendResult con = connect(space, checker, ws.trees[t2], ws.nearest[t2], near2.index,
+                                       target, ps.range, q_new);
+      if (con.status == ExtendStatus::kReached) {
+        const NodeIndex m0 = t1 == 0 ? exp.node : con.node;
+        const NodeIndex m1 = t1 == 0 ? con.node : exp.node;
+        assemble_path(ws, m0, m1, /*b_duplicates_a=*/true);
+        if (validate_candidate(space, checker, ws, m0, m1, true, fine_resolution, stats)) {
+          rec.end_search(ws, iteration + 1);
+          return rec.solve(space, checker, ws.path, ps, fine_resolution);
+        }
+        for (int t = 0; t < 2; ++t)
+          if (guide[t].active())
+            guide[t].best_sq =
+                ws.nearest[t].nearest(ws.trees[t], guide[t].attractor()).distance_squared;
+      } else if (ws.trees[t2].size() > before && guide[t2].active()) {
+        // The connect grew T2: its new nodes may be closer to T2's attractor (line 21).
+        guide[t2].best_sq =
+            ws.nearest[t2].nearest(ws.trees[t2], guide[t2].attractor()).distance_squared;
+      }
+    }
     if (exp.status == ExtendStatus::kTrapped) {
       // Lines 15-20: INCREASE(radius1); uniform past threshold1.
       if (g.active() && g.radius != kInf) {
