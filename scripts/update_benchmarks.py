@@ -10,7 +10,7 @@ prose around the blocks interprets them.
     python3 scripts/update_benchmarks.py collision mocap # some blocks
     AGP_TASKS=50 python3 scripts/update_benchmarks.py planning   # a quicker planning run
 
-Blocks: collision kinematics mocap taskdb nn planning sensitivity. Run from a release build
+Blocks: collision kinematics mocap taskdb nn planning sensitivity targets. Run from a release build
 (`bash scripts/build.sh release`); the tools are taken from build/bin.
 """
 
@@ -162,6 +162,81 @@ def sensitivity_block():
     return stamp(cmds[:2] + ["... one run per row, --agp KEY=VALUE"]) + note + "\n".join(rows) + "\n"
 
 
+def load_gbench(binary):
+    path = os.path.join(OUT, binary + ".json")
+    if not os.path.exists(path):
+        return {}
+    with open(path) as f:
+        data = json.load(f)
+    return {b.get("run_name", b["name"]): b for b in data["benchmarks"]
+            if b.get("aggregate_name", "median") == "median"}
+
+
+def load_summary(name):
+    path = os.path.join(OUT, name, "summary.json")
+    if not os.path.exists(path):
+        return None
+    with open(path) as f:
+        run = json.load(f)
+    return {p["planner"]: p for p in run["planners"]}
+
+
+def targets_block():
+    """The targets of the issues against the figures of the other blocks (their raw outputs)."""
+    rows = ["| target | measured | met |", "|---|---|---|"]
+
+    def add(what, value, ok):
+        rows.append(f"| {what} | {value} | {'yes' if ok else '**no**'} |")
+
+    col = load_gbench("collision_bench")
+    for robot, target in (("panda", 10e6), ("humanoid", 2e6)):
+        for kind in ("config_check", "config_check_batch"):
+            b = col.get(f"{kind}/{robot}_mixed")
+            if b and "items_per_second" in b:
+                add(f"{robot} configuration checks/s >= {si(target)} (`{kind}/{robot}_mixed`)",
+                    si(b["items_per_second"]), b["items_per_second"] >= target)
+    moc = load_gbench("mocap_bench")
+    for name, b in sorted(moc.items()):
+        if name.startswith("BM_Segment") and "items_per_second" in b:
+            add(f"segmentation frames/s >= 1 M (`{name}`)", si(b["items_per_second"]),
+                b["items_per_second"] >= 1e6)
+    tdb = load_gbench("task_database_bench")
+    for name, b in sorted(tdb.items()):
+        if name.startswith("BM_Pick/") and name.endswith("/100000"):
+            us = b["cpu_time"] * {"ns": 1e-3, "us": 1.0, "ms": 1e3, "s": 1e6}[b["time_unit"]]
+            add(f"pick in a 10^5-task database <= 100 us (`{name}` {b.get('label', '')})",
+                f"{us:.0f} us", us <= 100)
+    for s in THESIS:
+        p = load_summary(s)
+        if not p or "agp" not in p or "rrtconnect" not in p:
+            continue
+        agp, rrt = p["agp"], p["rrtconnect"]
+        add(f"{s}: AGP / RRT-Connect total time <= 0.5",
+            f"{agp['total_time_s'] / rrt['total_time_s']:.2f}",
+            agp["total_time_s"] <= 0.5 * rrt["total_time_s"])
+        add(f"{s}: AGP success 100 %", f"{100 * agp['success_rate']:.1f} %",
+            agp["success_rate"] == 1.0)
+        add(f"{s}: AGP median <= 1 ms, p99 <= 16.7 ms",
+            f"{agp['median_ms']:.2f} / {agp['p99_ms']:.2f} ms",
+            agp["median_ms"] <= 1.0 and agp["p99_ms"] <= 16.7)
+        if "ompl-rrtconnect" in p:
+            o = p["ompl-rrtconnect"]
+            add(f"{s}: RRT-Connect / OMPL RRTConnect total time <= 0.5",
+                f"{rrt['total_time_s'] / o['total_time_s']:.2f}",
+                rrt["total_time_s"] <= 0.5 * o["total_time_s"])
+        peers = [p[k]["total_time_s"] for k in ("ompl-lightning", "ompl-thunder") if k in p]
+        if peers:
+            add(f"{s}: AGP / best of Lightning, Thunder <= 0.2",
+                f"{agp['total_time_s'] / min(peers):.2f}",
+                agp["total_time_s"] <= 0.2 * min(peers))
+    u = load_summary("unstructured")
+    if u and "agp" in u and "rrtconnect" in u:
+        r = u["agp"]["total_time_s"] / u["rrtconnect"]["total_time_s"]
+        add("unstructured: AGP / RRT-Connect total time <= 1.1", f"{r:.2f}", r <= 1.1)
+    return (f"Computed {datetime.date.today().isoformat()} from the raw outputs in "
+            f"`build/benchmarks/` written by the other blocks.\n\n" + "\n".join(rows) + "\n")
+
+
 BLOCKS = {
     "collision": lambda: gbench_block("collision_bench"),
     "kinematics": lambda: gbench_block("kinematics_bench"),
@@ -170,6 +245,7 @@ BLOCKS = {
     "nn": lambda: gbench_block("nearest_neighbors_bench"),
     "planning": planning_block,
     "sensitivity": sensitivity_block,
+    "targets": targets_block,  # last: reads the outputs of the others
 }
 
 

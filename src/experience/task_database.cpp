@@ -28,13 +28,11 @@ namespace {
 constexpr double kBoundRelativeSlack = 1e-9;
 constexpr double kBoundAbsoluteSlack = 1e-6;
 
-// Squared distance of z to the box [lo, hi] and to the point p over n coordinates. Separate
-// accumulators per half keep the loops free of store-to-load chains.
+// Squared distance of z to the box [lo, hi] and to the point p over n coordinates.
 inline double box_gap2(const double* lo, const double* hi, const double* z, std::size_t n) {
   double sum = 0.0;
   for (std::size_t k = 0; k < n; ++k) {
-    const double below = lo[k] - z[k], above = z[k] - hi[k];
-    const double d = below > 0.0 ? below : (above > 0.0 ? above : 0.0);
+    const double d = std::max(std::max(lo[k] - z[k], z[k] - hi[k]), 0.0);
     sum += d * d;
   }
   return sum;
@@ -49,6 +47,40 @@ inline double point_gap2(const double* p, const double* z, std::size_t n) {
   return sum;
 }
 
+// The same for one embedded configuration: `plain` coordinates, then `balls` quaternion blocks
+// of 4, each of which may stand for its rotation with either sign, so a block takes the smaller
+// of the gaps of z and -z (min(|z - x|, |z + x|) is the chord of the closer sign).
+inline double config_box_gap2(const double* lo, const double* hi, const double* z,
+                              std::size_t plain, std::size_t balls) {
+  double sum = box_gap2(lo, hi, z, plain);
+  for (std::size_t b = 0, k0 = plain; b < balls; ++b, k0 += 4) {
+    double pos = 0.0, neg = 0.0;
+    for (std::size_t k = k0; k < k0 + 4; ++k) {
+      const double d = std::max(std::max(lo[k] - z[k], z[k] - hi[k]), 0.0);
+      pos += d * d;
+      const double dn = std::max(std::max(lo[k] + z[k], -z[k] - hi[k]), 0.0);
+      neg += dn * dn;
+    }
+    sum += std::min(pos, neg);
+  }
+  return sum;
+}
+
+inline double config_point_gap2(const double* p, const double* z, std::size_t plain,
+                                std::size_t balls) {
+  double sum = point_gap2(p, z, plain);
+  for (std::size_t b = 0, k0 = plain; b < balls; ++b, k0 += 4) {
+    double pos = 0.0, neg = 0.0;
+    for (std::size_t k = k0; k < k0 + 4; ++k) {
+      const double d = z[k] - p[k], dn = z[k] + p[k];
+      pos += d * d;
+      neg += dn * dn;
+    }
+    sum += std::min(pos, neg);
+  }
+  return sum;
+}
+
 std::uint64_t name_key(const std::string& name) {
   std::uint64_t h = 0xcbf29ce484222325ull;  // FNV-1a: stable, no per-process seed
   for (const char c : name) {
@@ -58,6 +90,8 @@ std::uint64_t name_key(const std::string& name) {
   return h;
 }
 
+// Adds the obstacles of one frame of one task to `b`. Unused boxes stay empty (lo = +inf,
+// hi = -inf: infinitely far from every point), so the bound loops run over all of them.
 template <class Boxes>
 void extend_boxes(const std::vector<LocalObstacle>& list, Boxes& b, int max_boxes) {
   if (list.empty()) {
@@ -73,14 +107,14 @@ void extend_boxes(const std::vector<LocalObstacle>& list, Boxes& b, int max_boxe
       if (b.count < max_boxes) {
         ++b.count;
         b.name[i] = key;
-        for (int k = 0; k < 3; ++k) b.lo[i][k] = b.hi[i][k] = o.p_FO[k];
+        for (int k = 0; k < 3; ++k) b.lo[k][i] = b.hi[k][i] = o.p_FO[k];
         continue;
       }
       i = max_boxes - 1;  // shared box of the extra names
     }
     for (int k = 0; k < 3; ++k) {
-      b.lo[i][k] = std::min(b.lo[i][k], o.p_FO[k]);
-      b.hi[i][k] = std::max(b.hi[i][k], o.p_FO[k]);
+      b.lo[k][i] = std::min(b.lo[k][i], o.p_FO[k]);
+      b.hi[k][i] = std::max(b.hi[k][i], o.p_FO[k]);
     }
   }
 }
@@ -88,7 +122,7 @@ void extend_boxes(const std::vector<LocalObstacle>& list, Boxes& b, int max_boxe
 // Lower bound of obstacle_term(query, E, missing) over every example obstacle set E summarised
 // by `b`: a query obstacle is at least as far from the closest member of E as from the closest
 // box covering E; a task with an empty frame costs exactly `missing` per query obstacle.
-template <class Boxes>
+template <class Boxes, int kBoxes>
 double obstacle_bound(const Boxes& b, const double* query_xyz, std::size_t count, double missing) {
   if (count == 0) return 0.0;
   double bound = std::numeric_limits<double>::infinity();
@@ -97,16 +131,14 @@ double obstacle_bound(const Boxes& b, const double* query_xyz, std::size_t count
     double sum = 0.0;
     for (std::size_t i = 0; i < count; ++i) {
       const double* v = query_xyz + 3 * i;
-      double best = std::numeric_limits<double>::infinity();
-      for (int j = 0; j < b.count; ++j) {
-        double g2 = 0.0;
-        for (int k = 0; k < 3; ++k) {
-          const double below = b.lo[j][k] - v[k], above = v[k] - b.hi[j][k];
-          const double g = below > 0.0 ? below : (above > 0.0 ? above : 0.0);
-          g2 += g * g;
+      double g2[kBoxes] = {};
+      for (int k = 0; k < 3; ++k)
+        for (int j = 0; j < kBoxes; ++j) {
+          const double g = std::max(std::max(b.lo[k][j] - v[k], v[k] - b.hi[k][j]), 0.0);
+          g2[j] += g * g;
         }
-        best = std::min(best, g2);
-      }
+      double best = g2[0];
+      for (int j = 1; j < kBoxes; ++j) best = std::min(best, g2[j]);
       sum += std::sqrt(best);
     }
     bound = std::min(bound, sum);
@@ -134,32 +166,37 @@ TaskIndex::TaskIndex(const ConfigSpace& space) : space_(space), nq_(space.nq()) 
   for (const ConfigSpace::Coordinate& c : space_.coordinates()) {
     switch (c.type) {
       case JointType::kBall:
-        m_ += 9;
+        ++balls_;
         break;
       case JointType::kContinuous:
-        m_ += 2;
+        plain_ += 2;
         break;
       case JointType::kFixed:
         break;
       default:
-        m_ += 1;
+        plain_ += 1;
         break;
     }
   }
+  m_ = plain_ + 4 * balls_;
 }
 
 void TaskIndex::embed(ConfigView q, double* out) const {
-  int k = 0;
+  int k = 0, b = plain_;
   for (const ConfigSpace::Coordinate& c : space_.coordinates()) {
     const auto o = static_cast<std::size_t>(c.offset);
     if (c.type == JointType::kBall) {
+      // 2 sqrt(w) q, q normalised with w >= 0: for the closer sign of two unit quaternions at
+      // rotation angle theta, |qa - qb| = 2 sin(theta / 4), and 4 sin(theta / 4) <= theta.
       Quat r(q[o], q[o + 1], q[o + 2], q[o + 3]);
       const double n = r.norm();
       if (n > 0.0) r.coeffs() /= n;
-      const Mat3 R = r.toRotationMatrix();
-      const double s = std::sqrt(0.5 * c.weight);
-      for (int i = 0; i < 3; ++i)
-        for (int j = 0; j < 3; ++j) out[k++] = s * R(i, j);
+      if (r.w() < 0.0) r.coeffs() = -r.coeffs();
+      const double s = 2.0 * std::sqrt(c.weight);
+      out[b++] = s * r.w();
+      out[b++] = s * r.x();
+      out[b++] = s * r.y();
+      out[b++] = s * r.z();
     } else if (c.type == JointType::kContinuous) {
       // On the circle: the chord 2 sin(d / 2) never exceeds the wrapped difference d.
       const double s = std::sqrt(c.weight);
@@ -169,7 +206,7 @@ void TaskIndex::embed(ConfigView q, double* out) const {
       out[k++] = std::sqrt(c.weight) * q[o];
     }
   }
-  AGP_DEBUG_ASSERT(k == m_, "embedding wrote " << k << " values, expected " << m_);
+  AGP_DEBUG_ASSERT(k == plain_ && b == m_, "embedding wrote " << k << " and " << b << " values");
 }
 
 void TaskIndex::Slots::clear() {
@@ -221,6 +258,8 @@ void TaskIndex::clear() {
   nodes_.clear();
   box_lo_.clear();
   box_hi_.clear();
+  point_f_.clear();
+  max_abs_ = 0.0;
   indexed_ = 0;
 }
 
@@ -243,6 +282,8 @@ void TaskIndex::rebuild() {
   box_hi_.clear();
   tree_.clear();
   tail_.clear();
+  point_f_.clear();
+  max_abs_ = 0.0;
   indexed_ = 0;
   if (n == 0) return;
   const std::size_t nodes_max = 2 * (n / kLeafSize + 1);
@@ -256,11 +297,22 @@ void TaskIndex::rebuild() {
   tree_.config.reserve(static_cast<std::size_t>(n) * 2 * static_cast<std::size_t>(nq_));
   for (const std::uint32_t t : order) append_slot(tree_, t, points.data() + t * dim);
   indexed_ = n;
+  point_f_.assign(static_cast<std::size_t>(n) * dim, 0.0f);
+  max_abs_ = 0.0;
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::size_t k = 0; k < dim; ++k) {
+      const double x = tree_.point[i * dim + k];
+      max_abs_ = std::max(max_abs_, std::abs(x));
+      point_f_[k * n + i] = static_cast<float>(x);
+    }
 }
 
 // The query as the search sees it: its embedding z (2m), configurations and obstacles (flat).
 struct TaskIndex::Query {
   const double* z;
+  const float* z_f;     // z as floats
+  double float_slack;   // absolute slack of the float bound of one configuration half
+  double float_rslack;  // its relative slack
   ConfigView c_init, c_goal;
   const double* obstacles_xyz;  // init-frame obstacles, then goal-frame ones
   std::size_t num_init, num_goal;
@@ -335,38 +387,44 @@ int TaskIndex::build_node(std::vector<std::uint32_t>& order, const std::vector<d
   return id;
 }
 
-// Lower bound of dist(T, T') over the tasks T' under `node`, already slackened. The obstacle
-// part (the costlier one) is skipped when the configuration part alone exceeds `limit`.
-double TaskIndex::node_bound(int node, const Query& q, double limit) const {
+// Lower bounds of dist(T, T') over the tasks T' under `node`: of its configuration part (already
+// slackened by the absolute slack) and of its obstacle part (weighted by h2).
+double TaskIndex::node_config_bound(int node, const Query& q) const {
   const std::size_t dim = 2 * static_cast<std::size_t>(m_);
   const double* lo = box_lo_.data() + static_cast<std::size_t>(node) * dim;
   const double* hi = box_hi_.data() + static_cast<std::size_t>(node) * dim;
   const auto mm = static_cast<std::size_t>(m_);
-  const double g0 = box_gap2(lo, hi, q.z, mm);
-  const double g1 = box_gap2(lo + mm, hi + mm, q.z + mm, mm);
-  const TaskComparisonSettings& s = *q.settings;
-  const double config = s.h1 * (std::sqrt(g0) + std::sqrt(g1) - 2.0 * kBoundAbsoluteSlack);
-  if (config * (1.0 - kBoundRelativeSlack) > limit || s.h2 == 0.0)
-    return config * (1.0 - kBoundRelativeSlack);
-  const Node& n = nodes_[static_cast<std::size_t>(node)];
-  const double obstacles =
-      obstacle_bound(n.obstacles[0], q.obstacles_xyz, q.num_init, s.missing_obstacle_cost) +
-      obstacle_bound(n.obstacles[1], q.obstacles_xyz + 3 * q.num_init, q.num_goal,
-                     s.missing_obstacle_cost);
-  return (config + s.h2 * obstacles) * (1.0 - kBoundRelativeSlack);
+  const auto plain = static_cast<std::size_t>(plain_), balls = static_cast<std::size_t>(balls_);
+  const double g0 = config_box_gap2(lo, hi, q.z, plain, balls);
+  const double g1 = config_box_gap2(lo + mm, hi + mm, q.z + mm, plain, balls);
+  return q.settings->h1 * (std::sqrt(g0) + std::sqrt(g1) - 2.0 * kBoundAbsoluteSlack);
 }
 
-void TaskIndex::scan(const Slots& slots, std::size_t slot, const Query& q,
-                     ExampleMatch& best) const {
-  const std::size_t dim = 2 * static_cast<std::size_t>(m_);
-  const auto mm = static_cast<std::size_t>(m_);
+double TaskIndex::node_obstacle_bound(int node, const Query& q) const {
   const TaskComparisonSettings& s = *q.settings;
-  const double* p = slots.point.data() + slot * dim;
-  ++best.scanned;
-  const double config_bound =
-      s.h1 * (std::sqrt(point_gap2(p, q.z, mm)) + std::sqrt(point_gap2(p + mm, q.z + mm, mm)) -
-              2.0 * kBoundAbsoluteSlack);
-  if (config_bound * (1.0 - kBoundRelativeSlack) > best.distance.total) return;
+  if (s.h2 == 0.0) return 0.0;
+  const Node& n = nodes_[static_cast<std::size_t>(node)];
+  return s.h2 * (obstacle_bound<ObstacleBoxes, kBoxesPerFrame>(
+                     n.obstacles[0], q.obstacles_xyz, q.num_init, s.missing_obstacle_cost) +
+                 obstacle_bound<ObstacleBoxes, kBoxesPerFrame>(
+                     n.obstacles[1], q.obstacles_xyz + 3 * q.num_init, q.num_goal,
+                     s.missing_obstacle_cost));
+}
+
+void TaskIndex::scan(const Slots& slots, std::size_t slot, const Query& q, ExampleMatch& best,
+                     double config_bound) const {
+  const TaskComparisonSettings& s = *q.settings;
+  if (std::isnan(config_bound)) {  // not given: from the double embedding
+    const std::size_t dim = 2 * static_cast<std::size_t>(m_);
+    const auto mm = static_cast<std::size_t>(m_);
+    const double* p = slots.point.data() + slot * dim;
+    ++best.scanned;
+    const auto plain = static_cast<std::size_t>(plain_), balls = static_cast<std::size_t>(balls_);
+    config_bound = s.h1 * (std::sqrt(config_point_gap2(p, q.z, plain, balls)) +
+                           std::sqrt(config_point_gap2(p + mm, q.z + mm, plain, balls)) -
+                           2.0 * kBoundAbsoluteSlack);
+    if (config_bound * (1.0 - kBoundRelativeSlack) > best.distance.total) return;
+  }
 
   // The obstacle term is exact and cheap (a few obstacles a frame): take it before the metric.
   const std::uint32_t* ob = slots.obstacle_begin.data() + 2 * slot;
@@ -398,6 +456,56 @@ void TaskIndex::scan(const Slots& slots, std::size_t slot, const Query& q,
   best.distance = d;
 }
 
+// The tasks of one leaf: the configuration bound for all of them in float, coordinate by
+// coordinate (the loops over tasks vectorise), then scan() for those it does not prune.
+void TaskIndex::scan_leaf(std::uint32_t begin, std::uint32_t end, const Query& q,
+                          ExampleMatch& best) const {
+  constexpr std::uint32_t kChunk = 64;
+  const std::size_t n = indexed_;
+  const auto plain = static_cast<std::size_t>(plain_), balls = static_cast<std::size_t>(balls_);
+  const auto mm = static_cast<std::size_t>(m_);
+  const TaskComparisonSettings& s = *q.settings;
+  float acc[2][kChunk], pos[kChunk], neg[kChunk];
+  for (std::uint32_t c = begin; c < end; c += kChunk) {
+    const std::uint32_t len = std::min(kChunk, end - c);
+    for (std::size_t half = 0; half < 2; ++half) {
+      float* a = acc[half];
+      std::fill_n(a, len, 0.0f);
+      const std::size_t k0 = half * mm;
+      for (std::size_t k = k0; k < k0 + plain; ++k) {
+        const float* p = point_f_.data() + k * n + c;
+        const float z = q.z_f[k];
+        for (std::uint32_t t = 0; t < len; ++t) {
+          const float d = z - p[t];
+          a[t] += d * d;
+        }
+      }
+      for (std::size_t b = 0; b < balls; ++b) {
+        std::fill_n(pos, len, 0.0f);
+        std::fill_n(neg, len, 0.0f);
+        for (std::size_t k = k0 + plain + 4 * b; k < k0 + plain + 4 * b + 4; ++k) {
+          const float* p = point_f_.data() + k * n + c;
+          const float z = q.z_f[k];
+          for (std::uint32_t t = 0; t < len; ++t) {
+            const float d = z - p[t], e = z + p[t];
+            pos[t] += d * d;
+            neg[t] += e * e;
+          }
+        }
+        for (std::uint32_t t = 0; t < len; ++t) a[t] += std::min(pos[t], neg[t]);
+      }
+    }
+    for (std::uint32_t t = 0; t < len; ++t) {
+      const double sum =
+          std::sqrt(static_cast<double>(acc[0][t])) + std::sqrt(static_cast<double>(acc[1][t]));
+      const double bound = s.h1 * (sum * (1.0 - q.float_rslack) - 2.0 * q.float_slack);
+      ++best.scanned;
+      if (bound * (1.0 - kBoundRelativeSlack) > best.distance.total) continue;
+      scan(tree_, c + t, q, best, bound);
+    }
+  }
+}
+
 ExampleMatch TaskIndex::pick(ConfigView c_init, ConfigView c_goal, const LocalObstacles& obstacles,
                              const TaskComparisonSettings& settings) const {
   settings.validate();
@@ -418,38 +526,68 @@ ExampleMatch TaskIndex::pick(ConfigView c_init, ConfigView c_goal, const LocalOb
     for (const auto* list : {&obstacles.init, &obstacles.goal})
       for (const LocalObstacle& o : *list)
         for (int j = 0; j < 3; ++j) work[k++] = o.p_FO[j];
-    const Query q{work.data(),           c_init,   c_goal, work.data() + dim, obstacles.init.size(),
-                  obstacles.goal.size(), &settings};
+    // The float bound's slack: rounding each coordinate to float moves it by at most
+    // |x| 2^-24, so a half's distance by at most sqrt(m) 2 max|x| 2^-24 (taken 4x); float
+    // arithmetic adds a relative error below (m + 4) 2^-24 (taken 4x, plus 1e-6).
+    double max_abs = max_abs_;
+    for (std::size_t j = 0; j < dim; ++j) max_abs = std::max(max_abs, std::abs(work[j]));
+    std::vector<float> z_f(dim);
+    for (std::size_t j = 0; j < dim; ++j) z_f[j] = static_cast<float>(work[j]);
+    const double float_slack = std::sqrt(static_cast<double>(m_)) * max_abs * 0x1p-21 + 1e-9;
+    const double float_rslack = static_cast<double>(m_ + 4) * 0x1p-22 + 1e-6;
+    const Query q{
+        work.data(), z_f.data(),        float_slack,           float_rslack,          c_init,
+        c_goal,      work.data() + dim, obstacles.init.size(), obstacles.goal.size(), &settings};
 
     // Unindexed tasks first (the most recent ones), then best-first over the tree: the node of
     // smallest bound is opened next, and the search ends when that bound exceeds the best total.
-    for (std::size_t i = 0; i < tail_.size(); ++i) scan(tail_, i, q, best);
+    for (std::size_t i = 0; i < tail_.size(); ++i)
+      scan(tail_, i, q, best, std::numeric_limits<double>::quiet_NaN());
     if (!nodes_.empty()) {
+      // A node enters the heap with the bound of its configuration part (at least its
+      // parent's full bound); the obstacle part is added when it comes out, and it goes back in
+      // when that makes it larger than the next one's.
       struct Entry {
-        double bound;
+        double bound;   // slackened lower bound of every task under the node
+        double config;  // node_config_bound
         int node;
+        bool full;  // bound includes the obstacle part
         bool operator<(const Entry& o) const { return bound > o.bound; }  // min-heap
       };
       std::vector<Entry> heap;
       heap.reserve(256);
-      heap.push_back({node_bound(0, q, best.distance.total), 0});
+      const auto push = [&](int node, double parent_bound) {
+        const double config = node_config_bound(node, q);
+        const double b = std::max(parent_bound, config * (1.0 - kBoundRelativeSlack));
+        if (b > best.distance.total) return;
+        heap.push_back({b, config, node, false});
+        std::push_heap(heap.begin(), heap.end());
+      };
+      push(0, -std::numeric_limits<double>::infinity());
       while (!heap.empty()) {
         std::pop_heap(heap.begin(), heap.end());
-        const Entry e = heap.back();
+        Entry e = heap.back();
         heap.pop_back();
         if (e.bound > best.distance.total) break;
+        if (!e.full) {
+          e.bound = std::max(
+              e.bound, (e.config + node_obstacle_bound(e.node, q)) * (1.0 - kBoundRelativeSlack));
+          e.full = true;
+          if (e.bound > best.distance.total) continue;
+          if (!heap.empty() && e.bound > heap.front().bound) {
+            heap.push_back(e);
+            std::push_heap(heap.begin(), heap.end());
+            continue;
+          }
+        }
         ++best.visited_nodes;
         const Node& node = nodes_[static_cast<std::size_t>(e.node)];
         if (node.left < 0) {
-          for (std::uint32_t i = node.begin; i < node.end; ++i) scan(tree_, i, q, best);
+          scan_leaf(node.begin, node.end, q, best);
           continue;
         }
-        for (const int child : {node.left, node.right}) {
-          const double b = node_bound(child, q, best.distance.total);
-          if (b > best.distance.total) continue;
-          heap.push_back({b, child});
-          std::push_heap(heap.begin(), heap.end());
-        }
+        push(node.left, e.bound);
+        push(node.right, e.bound);
       }
     }
   }

@@ -7,12 +7,15 @@
 //   kd-tree. Every configuration is embedded in R^m so that Euclidean distances there never
 //   exceed the space metric: a revolute or prismatic joint j maps to sqrt(w_j) * q_j (exact), a
 //   continuous joint to sqrt(w_j) * (cos q_j, sin q_j) (chord 2 sin(d/2) <= d, d the wrapped
-//   difference), a ball joint to sqrt(w_j / 2) * R(q) (its rotation matrix, 9 numbers,
-//   sign-free), since |R(a) - R(b)|_F / sqrt(2) = 2 sin(theta / 2) <= theta, the geodesic angle.
-//   A task is the point (e(c_init), e(c_goal)); a kd-tree node's box gives the lower bound
+//   difference), a ball joint to 2 sqrt(w_j) * q (its unit quaternion, w >= 0; for the closer
+//   of the two signs |qa - qb| = 2 sin(theta / 4), and 4 sin(theta / 4) <= theta, the geodesic
+//   angle; every bound takes the smaller of the gaps of +q and -q). A task is the point
+//   (e(c_init), e(c_goal)); a kd-tree node's box gives the lower bound
 //   h1 * (|box gap of the init part| + |box gap of the goal part|) of the h1 terms of every task
-//   under it, and the obstacle term is >= 0, so a node is skipped when that bound exceeds the
-//   best total found so far (initially the similarity threshold). The answer is exactly the one
+//   under it, plus h2 times a lower bound of the obstacle term from per-node obstacle boxes,
+//   and a node is skipped when that bound exceeds the best total found so far (initially the
+//   similarity threshold). Leaves are scanned with a float copy of the embedding (slackened
+//   bound), survivors with the exact obstacle term and metric. The answer is exactly the one
 //   of pick_example_linear (task_comparison.hpp), which the tests check.
 //
 // TaskDatabase: SQLite persistence (one row per task), schema versioned with application_id
@@ -52,7 +55,7 @@ class TaskIndex {
   // Tasks added since the last kd-tree build are scanned linearly; past this many the tree is
   // rebuilt (O(n log n)), so a query never scans more than this many unindexed tasks.
   static constexpr std::size_t kMaxUnindexed = 128;
-  static constexpr std::size_t kLeafSize = 16;
+  static constexpr std::size_t kLeafSize = 64;
 
   explicit TaskIndex(const ConfigSpace& space);
 
@@ -82,9 +85,13 @@ class TaskIndex {
   // kBoxesPerFrame boxes: one per obstacle name (obstacles keep their names from task to task
   // in a scenario, so each box stays tight), names beyond that share the last box.
   static constexpr int kBoxesPerFrame = 4;
+  static constexpr double kInf = std::numeric_limits<double>::infinity();
   struct ObstacleBoxes {
-    double lo[kBoxesPerFrame][3];
-    double hi[kBoxesPerFrame][3];
+    // Axis-major (lo[axis][box]); unused boxes are empty (lo = +inf, hi = -inf).
+    double lo[3][kBoxesPerFrame] = {
+        {kInf, kInf, kInf, kInf}, {kInf, kInf, kInf, kInf}, {kInf, kInf, kInf, kInf}};
+    double hi[3][kBoxesPerFrame] = {
+        {-kInf, -kInf, -kInf, -kInf}, {-kInf, -kInf, -kInf, -kInf}, {-kInf, -kInf, -kInf, -kInf}};
     std::uint64_t name[kBoxesPerFrame];
     int count = 0;
     bool any_empty = false;     // some task has no obstacle in this frame
@@ -112,15 +119,27 @@ class TaskIndex {
   int build_node(std::vector<std::uint32_t>& order, const std::vector<double>& points,
                  const std::vector<double>& features, std::uint32_t begin, std::uint32_t end,
                  int depth);
-  double node_bound(int node, const Query& q, double limit) const;
-  void scan(const Slots& slots, std::size_t slot, const Query& q, ExampleMatch& best) const;
+  double node_config_bound(int node, const Query& q) const;
+  double node_obstacle_bound(int node, const Query& q) const;
+  // One task; `config_bound` is a lower bound of its configuration part already known (NaN:
+  // computed here from the double embedding).
+  void scan(const Slots& slots, std::size_t slot, const Query& q, ExampleMatch& best,
+            double config_bound) const;
+  void scan_leaf(std::uint32_t begin, std::uint32_t end, const Query& q, ExampleMatch& best) const;
 
   ConfigSpace space_;
   int nq_ = 0;
-  int m_ = 0;  // embedding dimension of one configuration
+  int m_ = 0;      // embedding dimension of one configuration: plain_ + 4 balls_
+  int plain_ = 0;  // coordinates of the real joints (first)
+  int balls_ = 0;  // quaternion blocks of the ball joints (after them)
   std::vector<TaskRecord> records_;
   Slots tree_;  // tasks [0, indexed_) in kd-tree leaf order
-  Slots tail_;  // tasks [indexed_, size()) in insertion order
+  // The embeddings of tree_ as floats, coordinate-major (coordinate k of slot i at
+  // k * indexed_ + i), so a leaf's lower bounds are computed a coordinate at a time over its
+  // tasks (vectorised); a task passing this slackened float bound is re-checked by scan().
+  std::vector<float> point_f_;
+  double max_abs_ = 0.0;  // largest |coordinate| of the embeddings in point_f_
+  Slots tail_;            // tasks [indexed_, size()) in insertion order
   std::vector<Node> nodes_;
   std::vector<double> box_lo_, box_hi_;  // nodes_.size() * 2m
   std::size_t indexed_ = 0;
@@ -147,7 +166,7 @@ inline constexpr const char* kDefaultTaskDatabasePath = "agp_tasks.db";
 class TaskDatabase {
  public:
   static constexpr std::int32_t kApplicationId = 0x41475031;  // "AGP1"
-  static constexpr int kSchemaVersion = 2;  // 2: obstacle_max_per_frame in meta
+  static constexpr int kSchemaVersion = 2;                    // 2: obstacle_max_per_frame in meta
 
   // Opens the database at `path` ("" or ":memory:" for a transient in-memory one), creating it
   // when missing (unless options say otherwise), for the model and group of `signature`, whose
