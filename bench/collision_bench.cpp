@@ -1,6 +1,6 @@
 // Collision-checking kernels (issue 2, item 4): forward kinematics of the sphere model, one
 // configuration check (valid and invalid configurations separately, and a mix), the same eight
-// at a time (check_many: the SIMD batch path), and one edge check, for
+// (AVX-512: sixteen) at a time (check_many: the SIMD batch path), and one edge check, for
 //   - the humanoid right_arm group in the default bookshelf scene (scenarios/humanoid_bookshelf.yaml,
 //     22 box obstacles);
 //   - the Panda in MotionBenchMaker bookshelf_tall problem 1 (scenarios/panda_bookshelf_tall.yaml).

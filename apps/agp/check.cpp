@@ -46,10 +46,13 @@ struct CheckOptions {
 
 using Clock = std::chrono::steady_clock;
 
-double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+double seconds_since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
 
 int run_check(const CheckOptions& o) {
-  AGP_DEMAND(o.samples > 0 && o.samples <= 100000000, "--samples must be in [1, 1e8], got " << o.samples);
+  AGP_DEMAND(o.samples > 0 && o.samples <= 100000000,
+             "--samples must be in [1, 1e8], got " << o.samples);
 #ifndef AGP_HAVE_FCL
   AGP_DEMAND(!o.compare_fcl, "--compare-fcl: this agp was built without FCL (AGP_WITH_FCL=OFF)");
 #endif
@@ -71,10 +74,12 @@ int run_check(const CheckOptions& o) {
   std::vector<double> qs(n * static_cast<std::size_t>(nq));
   Rng rng(seed);
   for (std::size_t i = 0; i < n; ++i)
-    checker.space().sample_uniform(rng, std::span<double>(qs).subspan(i * static_cast<std::size_t>(nq), static_cast<std::size_t>(nq)));
+    checker.space().sample_uniform(rng,
+                                   std::span<double>(qs).subspan(i * static_cast<std::size_t>(nq),
+                                                                 static_cast<std::size_t>(nq)));
 
-  // Batch path (eight configurations per kernel run), repeated to at least 0.2 s for a stable
-  // rate; then the one-at-a-time path over the same samples.
+  // Batch path (a batch of configurations per kernel run: 8 or 16 lanes, by CPU), repeated to at
+  // least 0.2 s for a stable rate; then the one-at-a-time path over the same samples.
   std::vector<std::uint8_t> valid(n);
   checker.reset_counters();
   auto t0 = Clock::now();
@@ -91,7 +96,8 @@ int run_check(const CheckOptions& o) {
   std::size_t single_disagree = 0;
   do {
     for (std::size_t i = 0; i < n; ++i) {
-      const bool v = checker.is_valid(ConfigView(qs.data() + i * static_cast<std::size_t>(nq), static_cast<std::size_t>(nq)));
+      const bool v = checker.is_valid(
+          ConfigView(qs.data() + i * static_cast<std::size_t>(nq), static_cast<std::size_t>(nq)));
       single_disagree += (v != (valid[i] == 1)) ? 1 : 0;
     }
     checked += n;
@@ -106,7 +112,8 @@ int run_check(const CheckOptions& o) {
     FclChecker fcl(checker);
     fcl_hits = missed = false_pos = 0;
     for (std::size_t i = 0; i < n; ++i) {
-      const bool hit = fcl.in_collision(ConfigView(qs.data() + i * static_cast<std::size_t>(nq), static_cast<std::size_t>(nq)));
+      const bool hit = fcl.in_collision(
+          ConfigView(qs.data() + i * static_cast<std::size_t>(nq), static_cast<std::size_t>(nq)));
       const bool ours = valid[i] == 0;
       *fcl_hits += hit ? 1 : 0;
       *missed += (hit && !ours) ? 1 : 0;
@@ -121,43 +128,56 @@ int run_check(const CheckOptions& o) {
     j["samples"] = n;
     j["in_collision"] = static_cast<double>(in_collision) / dn;
     j["checks_per_second"] = batch_rate;
-    j["fcl_in_collision"] = fcl_hits ? nlohmann::json(static_cast<double>(*fcl_hits) / dn) : nlohmann::json(nullptr);
+    j["fcl_in_collision"] =
+        fcl_hits ? nlohmann::json(static_cast<double>(*fcl_hits) / dn) : nlohmann::json(nullptr);
     j["missed"] = missed ? nlohmann::json(*missed) : nlohmann::json(nullptr);
-    j["false_positive_rate"] = false_pos ? nlohmann::json(static_cast<double>(*false_pos) / dn) : nlohmann::json(nullptr);
+    j["false_positive_rate"] =
+        false_pos ? nlohmann::json(static_cast<double>(*false_pos) / dn) : nlohmann::json(nullptr);
     std::cout << j.dump() << "\n";
   } else {
     std::ostringstream os;
     os << std::setprecision(4);
     os << "scenario        " << sc.name << " (" << sc.source << ")\n";
-    os << "robot           " << sc.model.name() << ", group " << sc.group.name << " (nq " << nq << "), "
-       << checker.moving_links().size() << " moving links\n";
+    os << "robot           " << sc.model.name() << ", group " << sc.group.name << " (nq " << nq
+       << "), " << checker.moving_links().size() << " moving links\n";
     os << "sphere model    " << checker.num_spheres() << " spheres (" << checker.num_robot_spheres()
        << " on the robot";
-    if (sc.attached) os << ", " << checker.num_spheres() - checker.num_robot_spheres() << " on '" << sc.attached->name << "'";
+    if (sc.attached)
+      os << ", " << checker.num_spheres() - checker.num_robot_spheres() << " on '"
+         << sc.attached->name << "'";
     os << "), max excess " << sc.collision.max_sphere_excess << " m\n";
-    os << "obstacles       " << checker.num_obstacles() << " (" << (o.task ? "task " + std::to_string(*o.task) : std::string("nominal poses"))
-       << "), plus " << checker.num_static_primitives() << " static link primitives\n";
-    os << "self-collision  " << checker.count_pairs(PairRule::kChecked) << " pairs checked; disabled: "
-       << checker.count_pairs(PairRule::kAdjacent) << " adjacent, " << checker.count_pairs(PairRule::kSrdf) << " SRDF, "
-       << checker.count_pairs(PairRule::kNever) << " never and " << checker.count_pairs(PairRule::kAlways)
-       << " always in collision over " << sc.collision.self_collision_samples << " samples";
-    if (checker.count_pairs(PairRule::kOff) > 0) os << ", " << checker.count_pairs(PairRule::kOff) << " off";
+    os << "obstacles       " << checker.num_obstacles() << " ("
+       << (o.task ? "task " + std::to_string(*o.task) : std::string("nominal poses")) << "), plus "
+       << checker.num_static_primitives() << " static link primitives\n";
+    os << "self-collision  " << checker.count_pairs(PairRule::kChecked)
+       << " pairs checked; disabled: " << checker.count_pairs(PairRule::kAdjacent) << " adjacent, "
+       << checker.count_pairs(PairRule::kSrdf) << " SRDF, " << checker.count_pairs(PairRule::kNever)
+       << " never and " << checker.count_pairs(PairRule::kAlways) << " always in collision over "
+       << sc.collision.self_collision_samples << " samples";
+    if (checker.count_pairs(PairRule::kOff) > 0)
+      os << ", " << checker.count_pairs(PairRule::kOff) << " off";
     os << "\n";
     for (const std::string& c : checker.static_contacts())
       os << "warning         constant contact " << c << ": every configuration is in collision\n";
     os << "samples         " << n << " uniform in the group's limits (seed " << seed << ")\n";
-    os << "in collision    " << static_cast<double>(in_collision) / dn << " (" << in_collision << " of " << n << ")\n";
+    os << "in collision    " << static_cast<double>(in_collision) / dn << " (" << in_collision
+       << " of " << n << ")\n";
     os << std::setprecision(3);
-    os << "checks/second   " << batch_rate << " eight per kernel run, " << single_rate << " one at a time\n";
-    os << "work/check      " << static_cast<double>(per_pass.link_tests) / (passes * dn) << " link tests, "
-       << static_cast<double>(per_pass.sphere_tests) / (passes * dn) << " sphere tests\n";
+    os << "checks/second   " << batch_rate << " batched (SIMD lanes), " << single_rate
+       << " one at a time\n";
+    os << "work/check      " << static_cast<double>(per_pass.link_tests) / (passes * dn)
+       << " link tests, " << static_cast<double>(per_pass.sphere_tests) / (passes * dn)
+       << " sphere tests\n";
     if (single_disagree > 0)
-      os << "warning         the one-at-a-time and batch paths disagree on " << single_disagree << " checks\n";
+      os << "warning         the one-at-a-time and batch paths disagree on " << single_disagree
+         << " checks\n";
     if (fcl_hits) {
       os << std::setprecision(4);
       const std::size_t free = n - *fcl_hits;
-      os << "FCL             in collision " << static_cast<double>(*fcl_hits) / dn << " (" << *fcl_hits << ")\n";
-      os << "missed          " << *missed << (*missed == 0 ? " (the sphere model is conservative)" : " COLLISIONS MISSED") << "\n";
+      os << "FCL             in collision " << static_cast<double>(*fcl_hits) / dn << " ("
+         << *fcl_hits << ")\n";
+      os << "missed          " << *missed
+         << (*missed == 0 ? " (the sphere model is conservative)" : " COLLISIONS MISSED") << "\n";
       os << "false positives " << static_cast<double>(*false_pos) / dn << " of samples, "
          << (free > 0 ? static_cast<double>(*false_pos) / static_cast<double>(free) : 0.0)
          << " of the configurations free for FCL (" << *false_pos << ")\n";
@@ -171,12 +191,16 @@ int run_check(const CheckOptions& o) {
 
 void add_check_command(CLI::App& app, Runner& run) {
   auto opts = std::make_shared<CheckOptions>();
-  auto* sub = app.add_subcommand("check", "Check random configurations of a scenario for collision (optionally against FCL)");
-  sub->add_option("--scenario", opts->scenario, "Scenario file (YAML)")->required()->check(CLI::ExistingFile);
+  auto* sub = app.add_subcommand(
+      "check", "Check random configurations of a scenario for collision (optionally against FCL)");
+  sub->add_option("--scenario", opts->scenario, "Scenario file (YAML)")
+      ->required()
+      ->check(CLI::ExistingFile);
   sub->add_option("--samples", opts->samples, "Number of random configurations")->required();
   sub->add_option("--seed", opts->seed, "Seed of the samples (default: the scenario's seed)");
   sub->add_option("--task", opts->task, "Use the obstacles of task I instead of the nominal ones");
-  sub->add_flag("--compare-fcl", opts->compare_fcl, "Check the same configurations with FCL on the exact primitives");
+  sub->add_flag("--compare-fcl", opts->compare_fcl,
+                "Check the same configurations with FCL on the exact primitives");
   sub->add_flag("--json", opts->json, "Print one JSON object");
   sub->callback([&run, opts] { run = [opts]() -> int { return run_check(*opts); }; });
 }

@@ -13,14 +13,17 @@
 #include "agp/model/data.hpp"
 #include "agp/model/kinematics.hpp"
 #include "kernel.hpp"
+#include "kernel_batch.hpp"
 
 namespace agp {
 
+using collision_detail::BatchKernel;
+using collision_detail::BatchScratch;
 using collision_detail::BodyProgram;
-using collision_detail::F8;
+using collision_detail::ChunkProgram;
 using collision_detail::KernelCounts;
 using collision_detail::KernelInput;
-using collision_detail::kLanes;
+using collision_detail::kMaxBatchLanes;
 using collision_detail::LinkProgram;
 using collision_detail::Motion;
 using collision_detail::ObstacleSet;
@@ -51,12 +54,18 @@ CollisionCounters operator-(CollisionCounters a, const CollisionCounters& b) {
 
 std::string_view to_string(PairRule rule) {
   switch (rule) {
-    case PairRule::kChecked: return "checked";
-    case PairRule::kAdjacent: return "adjacent";
-    case PairRule::kSrdf: return "srdf";
-    case PairRule::kNever: return "never";
-    case PairRule::kAlways: return "always";
-    case PairRule::kOff: return "off";
+    case PairRule::kChecked:
+      return "checked";
+    case PairRule::kAdjacent:
+      return "adjacent";
+    case PairRule::kSrdf:
+      return "srdf";
+    case PairRule::kNever:
+      return "never";
+    case PairRule::kAlways:
+      return "always";
+    case PairRule::kOff:
+      return "off";
   }
   return "unknown";
 }
@@ -85,8 +94,61 @@ Sphere bounding_sphere(const std::vector<Sphere>& spheres) {
   }
   Sphere b;
   b.center = 0.5 * (lo + hi);
-  for (const Sphere& s : spheres) b.radius = std::max(b.radius, (s.center - b.center).norm() + s.radius);
+  for (const Sphere& s : spheres)
+    b.radius = std::max(b.radius, (s.center - b.center).norm() + s.radius);
   return b;
+}
+
+// Slack added to the bounding spheres of sphere sets (links, chunks) in the kernel: the float
+// centres of a bounding sphere and of its spheres round differently (about 1e-7 m), and a
+// broad-phase test must never reject what one of its spheres would hit.
+constexpr double kBoundSlack = 1e-5;
+
+// Orders spheres (body frame, radii with the margin) chunk by chunk, chunks of at most kChunk
+// spheres close together (median splits along the longest extent), and appends the chunks
+// (sphere indices offset by s0) with their bounding spheres. One chunk gets `link_bound`.
+void make_chunks(std::vector<Sphere>& spheres, int s0, const float link_bound[4],
+                 std::vector<ChunkProgram>& out) {
+  std::vector<std::pair<int, int>> ranges;
+  auto split = [&](auto&& self, int b, int e) -> void {
+    if (e - b <= collision_detail::kChunk) {
+      ranges.emplace_back(b, e);
+      return;
+    }
+    Vec3 lo = Vec3::Constant(std::numeric_limits<double>::infinity());
+    Vec3 hi = -lo;
+    for (int i = b; i < e; ++i) {
+      lo = lo.cwiseMin(spheres[static_cast<std::size_t>(i)].center);
+      hi = hi.cwiseMax(spheres[static_cast<std::size_t>(i)].center);
+    }
+    int axis = 0;
+    (hi - lo).maxCoeff(&axis);
+    const auto first = spheres.begin() + b;
+    std::sort(first, spheres.begin() + e,
+              [&](const Sphere& x, const Sphere& y) { return x.center(axis) < y.center(axis); });
+    const int m = b + (e - b) / 2;
+    self(self, b, m);
+    self(self, m, e);
+  };
+  split(split, 0, static_cast<int>(spheres.size()));
+  for (const auto& [b, e] : ranges) {
+    ChunkProgram c;
+    c.s0 = s0 + b;
+    c.s1 = s0 + e;
+    if (ranges.size() == 1) {
+      std::copy(link_bound, link_bound + 4, c.bs);
+    } else {
+      const Sphere bs =
+          e - b == 1
+              ? spheres[static_cast<std::size_t>(b)]
+              : bounding_sphere(std::vector<Sphere>(spheres.begin() + b, spheres.begin() + e));
+      c.bs[0] = static_cast<float>(bs.center.x());
+      c.bs[1] = static_cast<float>(bs.center.y());
+      c.bs[2] = static_cast<float>(bs.center.z());
+      c.bs[3] = static_cast<float>(bs.radius + (e - b == 1 ? 0.0 : kBoundSlack));
+    }
+    out.push_back(c);
+  }
 }
 
 bool finite(ConfigView q) {
@@ -106,16 +168,17 @@ struct CollisionChecker::Shared {
   int nq = 0;
   Iso3 X_WK = Iso3::Identity();
   Iso3 X_KW = Iso3::Identity();
-  std::vector<char> moving;      // per link
+  std::vector<char> moving;  // per link
   std::vector<int> moving_links;
-  std::vector<char> geometric;   // per link: has collision geometry
-  std::vector<Iso3> X_KL;        // per link, at the fixed posture (exact for static links)
-  std::vector<int> body_of;      // per link: body index, -1 if static
-  std::vector<Iso3> X_BL;        // per moving link: pose of the link in its body's frame
+  std::vector<char> geometric;  // per link: has collision geometry
+  std::vector<Iso3> X_KL;       // per link, at the fixed posture (exact for static links)
+  std::vector<int> body_of;     // per link: body index, -1 if static
+  std::vector<Iso3> X_BL;       // per moving link: pose of the link in its body's frame
   std::vector<BodyProgram> bodies;
   std::vector<Vec3> body_root_origin;  // per body: origin of its chain's first joint, in K
   std::vector<double> body_reach;      // per body: bound on |frame origin - root origin|
   std::vector<LinkProgram> links;      // robot links with geometry, ascending link index
+  std::vector<ChunkProgram> chunks;    // of the robot links, link by link
   std::vector<int> program_of;         // per link: index into links, or -1
   SphereArrays spheres;                // robot spheres in body frames, radii + margin
   std::vector<std::vector<Sphere>> link_spheres;  // per link, link frame, no margin
@@ -137,14 +200,33 @@ void classify_pairs(CollisionChecker::Shared& s,
 
 // ---------------------------------------------------------------------------- state
 
+namespace {
+
+// The batch kernel's scratch, copied with the checker.
+struct ScratchPtr {
+  std::unique_ptr<BatchScratch> p;
+  ScratchPtr() : p(collision_detail::batch_kernel().make_scratch()) {}
+  ScratchPtr(const ScratchPtr& o) : p(o.p->clone()) {}
+  ScratchPtr& operator=(const ScratchPtr& o) {
+    if (this != &o) p = o.p->clone();
+    return *this;
+  }
+  ScratchPtr(ScratchPtr&&) noexcept = default;
+  ScratchPtr& operator=(ScratchPtr&&) noexcept = default;
+  ~ScratchPtr() = default;
+};
+
+}  // namespace
+
 struct CollisionChecker::State {
-  explicit State(const ConfigSpace& s) : space(s) {}
+  explicit State(const ConfigSpace& s) : space(s), batch(&collision_detail::batch_kernel()) {}
   ConfigSpace space;
   Environment environment;
   std::optional<AttachedObject> attached;
   std::vector<Sphere> attached_spheres;  // link frame, no margin
   // Kernel data: robot program plus the attached object, sets per program link.
   std::vector<LinkProgram> links;
+  std::vector<ChunkProgram> chunks;
   SphereArrays spheres;
   std::vector<int> pair_begin, pair_other;
   std::vector<ObstacleSet> sets;
@@ -153,13 +235,14 @@ struct CollisionChecker::State {
   // Allowed contacts resolved: per obstacle, links (and -2 for the attached object).
   std::vector<std::vector<int>> allowed;
   Workspace<float> ws1;
-  Workspace<F8> ws8;
+  const BatchKernel* batch;
+  ScratchPtr ws8;
   CollisionCounters counters;
   // Edge scratch (grown, never shrunk).
   std::vector<int> order;
   std::vector<std::pair<int, int>> queue;
   std::vector<double> qbuf;
-  std::vector<float> lanes;  // nq x kLanes
+  std::vector<float> lanes;  // nq x batch->lanes
 };
 
 namespace {
@@ -175,9 +258,9 @@ bool allowed_for(const std::vector<std::vector<int>>& allowed, int obstacle, int
 
 // ---------------------------------------------------------------------------- construction
 
-CollisionChecker::CollisionChecker(const Model& model, const Group& group,
-                                   const CollisionSettings& settings,
-                                   const std::vector<std::pair<std::string, std::string>>& disabled) {
+CollisionChecker::CollisionChecker(
+    const Model& model, const Group& group, const CollisionSettings& settings,
+    const std::vector<std::pair<std::string, std::string>>& disabled) {
   settings.validate();
   auto sh = std::make_shared<Shared>();
   Shared& s = *sh;
@@ -192,15 +275,18 @@ CollisionChecker::CollisionChecker(const Model& model, const Group& group,
                                           << model.name() << "' has nq = " << model.nq());
   AGP_DEMAND(group.joints.size() == group.q_offsets.size(),
              "collision checker: group '" << group.name << "' has " << group.joints.size()
-                                          << " joints but " << group.q_offsets.size() << " offsets");
+                                          << " joints but " << group.q_offsets.size()
+                                          << " offsets");
 
   // Static poses: forward kinematics of the held posture, expressed in K = the root link frame.
   Data data(model);
-  forward_kinematics(model, ConfigView(group.fixed_posture.data(), static_cast<std::size_t>(model.nq())), data);
+  forward_kinematics(
+      model, ConfigView(group.fixed_posture.data(), static_cast<std::size_t>(model.nq())), data);
   s.X_WK = data.X_WL[0];
   s.X_KW = s.X_WK.inverse();
   s.X_KL.resize(static_cast<std::size_t>(nl));
-  for (int k = 0; k < nl; ++k) s.X_KL[static_cast<std::size_t>(k)] = s.X_KW * data.X_WL[static_cast<std::size_t>(k)];
+  for (int k = 0; k < nl; ++k)
+    s.X_KL[static_cast<std::size_t>(k)] = s.X_KW * data.X_WL[static_cast<std::size_t>(k)];
 
   std::vector<int> group_index(static_cast<std::size_t>(nl), -1);
   for (std::size_t i = 0; i < group.joints.size(); ++i) {
@@ -235,7 +321,8 @@ CollisionChecker::CollisionChecker(const Model& model, const Group& group,
       BodyProgram b;
       b.parent = s.moving[pu] ? s.body_of[pu] : -1;
       b.q = group.q_offsets[static_cast<std::size_t>(group_index[ku])];
-      const Iso3 X_parent = s.moving[pu] ? s.X_BL[pu] : s.X_KL[pu];  // parent link in parent body (or K)
+      const Iso3 X_parent =
+          s.moving[pu] ? s.X_BL[pu] : s.X_KL[pu];  // parent link in parent body (or K)
       Iso3 C = X_parent * J.X_PJ;
       Iso3 X_BL = Iso3::Identity();
       double travel = 0.0;
@@ -299,15 +386,22 @@ CollisionChecker::CollisionChecker(const Model& model, const Group& group,
     lp.body = s.body_of[ku];
     lp.s0 = s.spheres.size();
     const Iso3& X_BL = s.X_BL[ku];
-    for (const Sphere& sp : cover) s.spheres.push(X_BL * sp.center, sp.radius + settings.numeric_margin);
-    lp.s1 = s.spheres.size();
     Sphere b = bounding_sphere(cover);
     if (cover.size() == 1) b = cover[0];
     const Vec3 bc = X_BL * b.center;
     lp.bs[0] = static_cast<float>(bc.x());
     lp.bs[1] = static_cast<float>(bc.y());
     lp.bs[2] = static_cast<float>(bc.z());
-    lp.bs[3] = static_cast<float>(b.radius + settings.numeric_margin);
+    lp.bs[3] = static_cast<float>(b.radius + settings.numeric_margin +
+                                  (cover.size() == 1 ? 0.0 : kBoundSlack));
+    std::vector<Sphere> body_spheres;
+    for (const Sphere& sp : cover)
+      body_spheres.push_back({X_BL * sp.center, sp.radius + settings.numeric_margin});
+    lp.c0 = static_cast<int>(s.chunks.size());
+    make_chunks(body_spheres, lp.s0, lp.bs, s.chunks);
+    lp.c1 = static_cast<int>(s.chunks.size());
+    for (const Sphere& sp : body_spheres) s.spheres.push(sp.center, sp.radius);
+    lp.s1 = s.spheres.size();
     s.program_of[ku] = static_cast<int>(s.links.size());
     s.links.push_back(lp);
     double reach = 0.0;
@@ -325,15 +419,14 @@ CollisionChecker::CollisionChecker(const Model& model, const Group& group,
 
 namespace {
 
-std::vector<std::pair<std::string, std::string>> pair_names(const Model& model,
-                                                            const std::vector<std::pair<int, int>>& pairs) {
+std::vector<std::pair<std::string, std::string>> pair_names(
+    const Model& model, const std::vector<std::pair<int, int>>& pairs) {
   std::vector<std::pair<std::string, std::string>> out;
   for (const auto& [a, b] : pairs) {
     AGP_DEMAND(a >= 0 && a < model.num_links() && b >= 0 && b < model.num_links(),
-               "collision checker: disabled collision pair (" << a << ", " << b
-                                                              << "): link index out of range (model '"
-                                                              << model.name() << "' has " << model.num_links()
-                                                              << " links)");
+               "collision checker: disabled collision pair ("
+                   << a << ", " << b << "): link index out of range (model '" << model.name()
+                   << "' has " << model.num_links() << " links)");
     out.emplace_back(model.link(a).name, model.link(b).name);
   }
   return out;
@@ -341,7 +434,8 @@ std::vector<std::pair<std::string, std::string>> pair_names(const Model& model,
 
 }  // namespace
 
-CollisionChecker::CollisionChecker(const Model& model, const Group& group, const CollisionSettings& settings,
+CollisionChecker::CollisionChecker(const Model& model, const Group& group,
+                                   const CollisionSettings& settings,
                                    const std::vector<std::pair<int, int>>& disabled_pairs)
     : CollisionChecker(model, group, settings, pair_names(model, disabled_pairs)) {}
 
@@ -397,7 +491,9 @@ void classify_pairs(CollisionChecker::Shared& s,
                     const ConfigSpace& space) {
   const Model& m = s.model;
   const int nl = m.num_links();
-  auto index = [&](int a, int b) { return static_cast<std::size_t>(a) * static_cast<std::size_t>(nl) + static_cast<std::size_t>(b); };
+  auto index = [&](int a, int b) {
+    return static_cast<std::size_t>(a) * static_cast<std::size_t>(nl) + static_cast<std::size_t>(b);
+  };
   std::vector<char> adjacent(static_cast<std::size_t>(nl) * static_cast<std::size_t>(nl), 0);
   std::vector<char> srdf(adjacent.size(), 0);
   for (int k = 0; k < nl; ++k) {
@@ -407,12 +503,12 @@ void classify_pairs(CollisionChecker::Shared& s,
   for (const auto& [na, nb] : disabled) {
     const auto a = m.find_link(na);
     const auto b = m.find_link(nb);
-    AGP_DEMAND(a.has_value(), "collision checker: disabled collision pair ('" << na << "', '" << nb
-                                                                           << "'): no link '" << na
-                                                                           << "' in model '" << m.name() << "'");
-    AGP_DEMAND(b.has_value(), "collision checker: disabled collision pair ('" << na << "', '" << nb
-                                                                           << "'): no link '" << nb
-                                                                           << "' in model '" << m.name() << "'");
+    AGP_DEMAND(a.has_value(), "collision checker: disabled collision pair ('"
+                                  << na << "', '" << nb << "'): no link '" << na << "' in model '"
+                                  << m.name() << "'");
+    AGP_DEMAND(b.has_value(), "collision checker: disabled collision pair ('"
+                                  << na << "', '" << nb << "'): no link '" << nb << "' in model '"
+                                  << m.name() << "'");
     srdf[index(*a, *b)] = srdf[index(*b, *a)] = 1;
   }
   std::vector<std::size_t> sampled;
@@ -455,7 +551,8 @@ void classify_pairs(CollisionChecker::Shared& s,
     for (int it = 0; it < n && !open.empty(); ++it) {
       space.sample_uniform(rng, q);
       s.group.to_full(m, q, q_full);
-      forward_kinematics(m, ConfigView(q_full.data(), static_cast<std::size_t>(q_full.size())), data);
+      forward_kinematics(m, ConfigView(q_full.data(), static_cast<std::size_t>(q_full.size())),
+                         data);
       for (int k : s.moving_links) {
         const std::size_t ku = static_cast<std::size_t>(k);
         if (!s.geometric[ku]) continue;
@@ -468,14 +565,16 @@ void classify_pairs(CollisionChecker::Shared& s,
       std::size_t w = 0;
       for (std::size_t oi = 0; oi < open.size(); ++oi) {
         LinkPair& p = s.pairs[open[oi]];
-        const std::size_t au = static_cast<std::size_t>(p.link_a), bu = static_cast<std::size_t>(p.link_b);
+        const std::size_t au = static_cast<std::size_t>(p.link_a),
+                          bu = static_cast<std::size_t>(p.link_b);
         bool hit = false;
         if (s.moving[au] && s.moving[bu]) {
           const double rr = s.link_bound[au].radius + s.link_bound[bu].radius + 2.0 * margin;
           if ((bound_center[au] - bound_center[bu]).squaredNorm() <= rr * rr) {
             for (std::size_t i = 0; i < centers[au].size() && !hit; ++i)
               for (std::size_t j = 0; j < centers[bu].size() && !hit; ++j) {
-                const double r = s.link_spheres[au][i].radius + s.link_spheres[bu][j].radius + 2.0 * margin;
+                const double r =
+                    s.link_spheres[au][i].radius + s.link_spheres[bu][j].radius + 2.0 * margin;
                 hit = (centers[au][i] - centers[bu][j]).squaredNorm() <= r * r;
               }
           }
@@ -484,10 +583,12 @@ void classify_pairs(CollisionChecker::Shared& s,
           const std::size_t st = s.moving[au] ? bu : au;
           for (const Geometry& g : m.link(static_cast<int>(st)).collision) {
             if (hit) break;
-            if (!sphere_meets_primitive(g, data.X_WL[st], bound_center[mv], s.link_bound[mv].radius + margin))
+            if (!sphere_meets_primitive(g, data.X_WL[st], bound_center[mv],
+                                        s.link_bound[mv].radius + margin))
               continue;
             for (std::size_t i = 0; i < centers[mv].size() && !hit; ++i)
-              hit = sphere_meets_primitive(g, data.X_WL[st], centers[mv][i], s.link_spheres[mv][i].radius + margin);
+              hit = sphere_meets_primitive(g, data.X_WL[st], centers[mv][i],
+                                           s.link_spheres[mv][i].radius + margin);
           }
         }
         if (hit) ++p.samples_in_collision;
@@ -513,7 +614,8 @@ void classify_pairs(CollisionChecker::Shared& s,
   s.static_partners.assign(s.links.size(), {});
   for (const LinkPair& p : s.pairs) {
     if (p.rule != PairRule::kChecked) continue;
-    const std::size_t au = static_cast<std::size_t>(p.link_a), bu = static_cast<std::size_t>(p.link_b);
+    const std::size_t au = static_cast<std::size_t>(p.link_a),
+                      bu = static_cast<std::size_t>(p.link_b);
     if (s.moving[au] && s.moving[bu]) {
       // Later program link lists the earlier one.
       const int pa = s.program_of[au], pb = s.program_of[bu];
@@ -532,14 +634,17 @@ void classify_pairs(CollisionChecker::Shared& s,
 
 namespace {
 
-void add_to_set(ObstacleSet& set, const Geometry& g, const Iso3& X_KO) { set.add(g, X_KO * g.X_LG); }
+void add_to_set(ObstacleSet& set, const Geometry& g, const Iso3& X_KO) {
+  set.add(g, X_KO * g.X_LG);
+}
 
 }  // namespace
 
 void CollisionChecker::set_environment(const Environment& environment) {
   const Shared& s = *shared_;
   State& st = *state_;
-  for (const Obstacle& o : environment.obstacles) validate_geometry(o.geometry, "obstacle '" + o.name + "'");
+  for (const Obstacle& o : environment.obstacles)
+    validate_geometry(o.geometry, "obstacle '" + o.name + "'");
   std::vector<std::vector<int>> allowed(environment.obstacles.size());
   for (const AllowedContact& c : environment.allowed) {
     bool found = false;
@@ -559,8 +664,8 @@ void CollisionChecker::set_environment(const Environment& environment) {
         found = true;
       }
     }
-    AGP_DEMAND(found, "allowed contact ('" << c.obstacle << "', '" << c.link << "'): no obstacle named '"
-                                           << c.obstacle << "'");
+    AGP_DEMAND(found, "allowed contact ('" << c.obstacle << "', '" << c.link
+                                           << "'): no obstacle named '" << c.obstacle << "'");
   }
   st.environment = environment;
   st.allowed = std::move(allowed);
@@ -580,8 +685,9 @@ void CollisionChecker::set_attached(std::optional<AttachedObject> object) {
                                    << " out of range (model '" << m.name() << "' has "
                                    << m.num_links() << " links)");
     for (int t : object->touch_links)
-      AGP_DEMAND(t >= 0 && t < m.num_links(), "attached object '" << object->name << "': touch link index "
-                                                                  << t << " out of range");
+      AGP_DEMAND(t >= 0 && t < m.num_links(), "attached object '" << object->name
+                                                                  << "': touch link index " << t
+                                                                  << " out of range");
     validate_geometry(object->geometry, "attached object '" + object->name + "'");
     st.attached_spheres = sphere_cover(object->geometry, e);
   }
@@ -598,6 +704,7 @@ void CollisionChecker::set_attached(std::optional<AttachedObject> object) {
 
   // Program: robot links plus the attached object as a last pseudo-link.
   st.links = s.links;
+  st.chunks = s.chunks;
   st.spheres = s.spheres;
   const int n_robot = static_cast<int>(s.links.size());
   st.pair_begin.assign(1, 0);
@@ -613,19 +720,23 @@ void CollisionChecker::set_attached(std::optional<AttachedObject> object) {
     lp.link = -1;
     lp.body = s.body_of[lu];
     lp.s0 = st.spheres.size();
+    std::vector<Sphere> body_frame, body_spheres;
     for (const Sphere& sp : st.attached_spheres) {
       const Vec3 c = s.X_BL[lu] * sp.center;
-      st.spheres.push(c, sp.radius + margin);
+      body_frame.push_back({c, sp.radius});
+      body_spheres.push_back({c, sp.radius + margin});
       attached_reach = std::max(attached_reach, c.norm() + sp.radius);
     }
-    lp.s1 = st.spheres.size();
-    std::vector<Sphere> body_frame;
-    for (const Sphere& sp : st.attached_spheres) body_frame.push_back({s.X_BL[lu] * sp.center, sp.radius});
     Sphere b = body_frame.size() == 1 ? body_frame[0] : bounding_sphere(body_frame);
     lp.bs[0] = static_cast<float>(b.center.x());
     lp.bs[1] = static_cast<float>(b.center.y());
     lp.bs[2] = static_cast<float>(b.center.z());
-    lp.bs[3] = static_cast<float>(b.radius + margin);
+    lp.bs[3] = static_cast<float>(b.radius + margin + (body_frame.size() == 1 ? 0.0 : kBoundSlack));
+    lp.c0 = static_cast<int>(st.chunks.size());
+    make_chunks(body_spheres, lp.s0, lp.bs, st.chunks);
+    lp.c1 = static_cast<int>(st.chunks.size());
+    for (const Sphere& sp : body_spheres) st.spheres.push(sp.center, sp.radius);
+    lp.s1 = st.spheres.size();
     attached_reach += s.body_reach[static_cast<std::size_t>(lp.body)];
     // The object's body must be computed before it: it is (it is the last link).
     st.links.push_back(lp);
@@ -640,7 +751,8 @@ void CollisionChecker::set_attached(std::optional<AttachedObject> object) {
   st.sets.assign(st.links.size(), ObstacleSet{});
   st.num_static_primitives = 0;
   for (int k = 0; k < m.num_links(); ++k)
-    if (!s.moving[static_cast<std::size_t>(k)]) st.num_static_primitives += static_cast<int>(m.link(k).collision.size());
+    if (!s.moving[static_cast<std::size_t>(k)])
+      st.num_static_primitives += static_cast<int>(m.link(k).collision.size());
   for (std::size_t li = 0; li < st.links.size(); ++li) {
     const LinkProgram& lp = st.links[li];
     const bool is_obj = lp.link < 0;
@@ -657,11 +769,13 @@ void CollisionChecker::set_attached(std::optional<AttachedObject> object) {
     if (is_obj) {
       for (int k = 0; k < m.num_links(); ++k) {
         if (s.moving[static_cast<std::size_t>(k)] || obj_touches(k)) continue;
-        for (const Geometry& g : m.link(k).collision) add_to_set(set, g, s.X_KL[static_cast<std::size_t>(k)]);
+        for (const Geometry& g : m.link(k).collision)
+          add_to_set(set, g, s.X_KL[static_cast<std::size_t>(k)]);
       }
     } else {
       for (int k : s.static_partners[li])
-        for (const Geometry& g : m.link(k).collision) add_to_set(set, g, s.X_KL[static_cast<std::size_t>(k)]);
+        for (const Geometry& g : m.link(k).collision)
+          add_to_set(set, g, s.X_KL[static_cast<std::size_t>(k)]);
       if (has_obj && !obj_moving && !obj_touches(lp.link))
         add_to_set(set, st.attached->geometry, s.X_KL[static_cast<std::size_t>(obj_link)]);
     }
@@ -673,22 +787,28 @@ void CollisionChecker::set_attached(std::optional<AttachedObject> object) {
   for (std::size_t o = 0; o < obstacles.size(); ++o) {
     const Geometry& go = obstacles[o].geometry;
     for (int k = 0; k < m.num_links(); ++k) {
-      if (s.moving[static_cast<std::size_t>(k)] || allowed_for(st.allowed, static_cast<int>(o), k)) continue;
+      if (s.moving[static_cast<std::size_t>(k)] || allowed_for(st.allowed, static_cast<int>(o), k))
+        continue;
       for (const Geometry& g : m.link(k).collision) {
         if (primitives_intersect(g, s.X_KL[static_cast<std::size_t>(k)], go, s.X_KW)) {
-          st.static_contacts.push_back("link '" + m.link(k).name + "' - obstacle '" + obstacles[o].name + "'");
+          st.static_contacts.push_back("link '" + m.link(k).name + "' - obstacle '" +
+                                       obstacles[o].name + "'");
           break;
         }
       }
     }
     if (has_obj && !obj_moving && !allowed_for(st.allowed, static_cast<int>(o), kAttachedId) &&
-        primitives_intersect(st.attached->geometry, s.X_KL[static_cast<std::size_t>(obj_link)], go, s.X_KW))
-      st.static_contacts.push_back("attached object '" + st.attached->name + "' - obstacle '" + obstacles[o].name + "'");
+        primitives_intersect(st.attached->geometry, s.X_KL[static_cast<std::size_t>(obj_link)], go,
+                             s.X_KW))
+      st.static_contacts.push_back("attached object '" + st.attached->name + "' - obstacle '" +
+                                   obstacles[o].name + "'");
   }
 
-  st.ws1.resize(static_cast<int>(s.bodies.size()), st.spheres.size(), static_cast<int>(st.links.size()), s.nq);
-  st.ws8.resize(static_cast<int>(s.bodies.size()), st.spheres.size(), static_cast<int>(st.links.size()), s.nq);
-  st.lanes.assign(static_cast<std::size_t>(s.nq * kLanes), 0.0f);
+  st.ws1.resize(static_cast<int>(s.bodies.size()), st.spheres.size(),
+                static_cast<int>(st.links.size()), static_cast<int>(st.chunks.size()), s.nq);
+  st.ws8.p->resize(static_cast<int>(s.bodies.size()), st.spheres.size(),
+                   static_cast<int>(st.links.size()), static_cast<int>(st.chunks.size()), s.nq);
+  st.lanes.assign(static_cast<std::size_t>(s.nq * kMaxBatchLanes), 0.0f);
   st.qbuf.assign(static_cast<std::size_t>(s.nq), 0.0);
 }
 
@@ -702,6 +822,8 @@ KernelInput make_input(const CollisionChecker::Shared& s, const CollisionChecker
   in.num_bodies = static_cast<int>(s.bodies.size());
   in.links = st.links.data();
   in.num_links = static_cast<int>(st.links.size());
+  in.chunks = st.chunks.data();
+  in.num_chunks = static_cast<int>(st.chunks.size());
   in.sx = st.spheres.x.data();
   in.sy = st.spheres.y.data();
   in.sz = st.spheres.z.data();
@@ -716,8 +838,9 @@ KernelInput make_input(const CollisionChecker::Shared& s, const CollisionChecker
 
 // A configuration of the wrong size is a programming error, but reading past it would be worse.
 inline void demand_size(const CollisionChecker::Shared& s, ConfigView q, const char* what) {
-  AGP_DEMAND(static_cast<int>(q.size()) == s.nq, what << ": configuration has " << q.size() << " values, group '"
-                                                      << s.group.name << "' has nq = " << s.nq);
+  AGP_DEMAND(static_cast<int>(q.size()) == s.nq, what << ": configuration has " << q.size()
+                                                      << " values, group '" << s.group.name
+                                                      << "' has nq = " << s.nq);
 }
 
 inline float coordinate(const CollisionChecker::Shared& s, int c, double v) {
@@ -763,7 +886,8 @@ bool CollisionChecker::is_valid(ConfigView q) {
   ++st.counters.config_checks;
   demand_size(s, q, "is_valid");
   if (!finite(q) || !st.static_contacts.empty()) return false;
-  for (int c = 0; c < s.nq; ++c) st.ws1.q[static_cast<std::size_t>(c)] = coordinate(s, c, q[static_cast<std::size_t>(c)]);
+  for (int c = 0; c < s.nq; ++c)
+    st.ws1.q[static_cast<std::size_t>(c)] = coordinate(s, c, q[static_cast<std::size_t>(c)]);
   KernelCounts k;
   const bool hit = collision_detail::run_kernel<float, true>(make_input(s, st), st.ws1, true, k);
   add_counts(st.counters, k, 1);
@@ -773,16 +897,10 @@ bool CollisionChecker::is_valid(ConfigView q) {
 namespace {
 
 // Fills lane `l` of the batch with configuration q.
-inline void put_lane(const CollisionChecker::Shared& s, std::vector<float>& lanes, int l, const double* q) {
-  for (int c = 0; c < s.nq; ++c) lanes[static_cast<std::size_t>(c * kLanes + l)] = coordinate(s, c, q[c]);
-}
-
-inline void load_lanes(const CollisionChecker::Shared& s, std::vector<float>& lanes, Workspace<F8>& ws, int count) {
-  for (int c = 0; c < s.nq; ++c) {
-    float* row = &lanes[static_cast<std::size_t>(c * kLanes)];
-    for (int l = count; l < kLanes; ++l) row[l] = row[0];  // idle lanes repeat lane 0
-    ws.q[static_cast<std::size_t>(c)] = collision_detail::load8(row);
-  }
+inline void put_lane(const CollisionChecker::Shared& s, std::vector<float>& lanes, int width, int l,
+                     const double* q) {
+  for (int c = 0; c < s.nq; ++c)
+    lanes[static_cast<std::size_t>(c * width + l)] = coordinate(s, c, q[c]);
 }
 
 }  // namespace
@@ -800,19 +918,19 @@ bool CollisionChecker::is_motion_valid(ConfigView a, ConfigView b) {
   const KernelInput in = make_input(s, st);
   const double inv_n = 1.0 / n;
   const ConfigSpan qbuf(st.qbuf.data(), st.qbuf.size());
-  for (std::size_t start = 0; start < st.order.size(); start += kLanes) {
-    const int count = static_cast<int>(std::min<std::size_t>(kLanes, st.order.size() - start));
+  const int width = st.batch->lanes;
+  const auto w = static_cast<std::size_t>(width);
+  for (std::size_t start = 0; start < st.order.size(); start += w) {
+    const int count = static_cast<int>(std::min<std::size_t>(w, st.order.size() - start));
     for (int l = 0; l < count; ++l) {
       st.space.interpolate(a, b, st.order[start + static_cast<std::size_t>(l)] * inv_n, qbuf);
-      put_lane(s, st.lanes, l, st.qbuf.data());
+      put_lane(s, st.lanes, width, l, st.qbuf.data());
     }
-    load_lanes(s, st.lanes, st.ws8, count);
     KernelCounts k;
-    const auto active = collision_detail::mask_first8(count);
-    const auto hit = collision_detail::run_kernel<F8, true>(in, st.ws8, active, k);
+    const unsigned hit = st.batch->check(in, *st.ws8.p, st.lanes.data(), count, true, k);
     add_counts(st.counters, k, count);
     st.counters.motion_configs += static_cast<std::uint64_t>(count);
-    if (collision_detail::any(hit & active)) return false;
+    if (hit != 0) return false;
   }
   return true;
 }
@@ -828,24 +946,22 @@ LastValid CollisionChecker::last_valid(ConfigView a, ConfigView b) {
   const KernelInput in = make_input(s, st);
   const double inv_n = 1.0 / n;
   const ConfigSpan qbuf(st.qbuf.data(), st.qbuf.size());
-  for (int start = 1; start <= n; start += kLanes) {
-    const int count = std::min(kLanes, n - start + 1);
+  const int width = st.batch->lanes;
+  for (int start = 1; start <= n; start += width) {
+    const int count = std::min(width, n - start + 1);
     for (int l = 0; l < count; ++l) {
       const int i = start + l;
       if (i == n) {
-        put_lane(s, st.lanes, l, b.data());
+        put_lane(s, st.lanes, width, l, b.data());
       } else {
         st.space.interpolate(a, b, i * inv_n, qbuf);
-        put_lane(s, st.lanes, l, st.qbuf.data());
+        put_lane(s, st.lanes, width, l, st.qbuf.data());
       }
     }
-    load_lanes(s, st.lanes, st.ws8, count);
     KernelCounts k;
-    const auto active = collision_detail::mask_first8(count);
-    const auto hit = collision_detail::run_kernel<F8, false>(in, st.ws8, active, k);
+    const unsigned bits = st.batch->check(in, *st.ws8.p, st.lanes.data(), count, false, k);
     add_counts(st.counters, k, count);
     st.counters.motion_configs += static_cast<std::uint64_t>(count);
-    const unsigned bits = collision_detail::bits(hit & active);
     if (bits != 0) {
       const int first = start + std::countr_zero(bits);
       return {false, (first - 1) * inv_n};
@@ -864,41 +980,44 @@ void CollisionChecker::check_many(std::span<const double> configs, std::span<std
                                                          << valid.size() << " result slots");
   st.counters.config_checks += count_total;
   const KernelInput in = make_input(s, st);
-  std::vector<double> zero(static_cast<std::size_t>(s.nq), 0.0);
-  for (std::size_t start = 0; start < count_total; start += kLanes) {
-    const int count = static_cast<int>(std::min<std::size_t>(kLanes, count_total - start));
+  std::fill(st.qbuf.begin(), st.qbuf.end(), 0.0);  // stands in for non-finite configurations
+  const double* zero = st.qbuf.data();
+  const int width = st.batch->lanes;
+  const auto w = static_cast<std::size_t>(width);
+  for (std::size_t start = 0; start < count_total; start += w) {
+    const int count = static_cast<int>(std::min<std::size_t>(w, count_total - start));
     unsigned bad = 0;
     for (int l = 0; l < count; ++l) {
-      const ConfigView q = configs.subspan((start + static_cast<std::size_t>(l)) * static_cast<std::size_t>(s.nq),
-                                           static_cast<std::size_t>(s.nq));
+      const ConfigView q =
+          configs.subspan((start + static_cast<std::size_t>(l)) * static_cast<std::size_t>(s.nq),
+                          static_cast<std::size_t>(s.nq));
       if (!finite(q)) {
         bad |= 1u << l;
-        put_lane(s, st.lanes, l, zero.data());
+        put_lane(s, st.lanes, width, l, zero);
       } else {
-        put_lane(s, st.lanes, l, q.data());
+        put_lane(s, st.lanes, width, l, q.data());
       }
     }
     unsigned hit_bits = 0;
     if (st.static_contacts.empty()) {
-      load_lanes(s, st.lanes, st.ws8, count);
       KernelCounts k;
-      const auto active = collision_detail::mask_first8(count);
-      const auto hit = collision_detail::run_kernel<F8, false>(in, st.ws8, active, k);
+      hit_bits = st.batch->check(in, *st.ws8.p, st.lanes.data(), count, false, k);
       add_counts(st.counters, k, count);
-      hit_bits = collision_detail::bits(hit & active);
     } else {
       hit_bits = (1u << count) - 1u;
     }
     hit_bits |= bad;
-    for (int l = 0; l < count; ++l) valid[start + static_cast<std::size_t>(l)] = ((hit_bits >> l) & 1u) != 0 ? 0 : 1;
+    for (int l = 0; l < count; ++l)
+      valid[start + static_cast<std::size_t>(l)] = ((hit_bits >> l) & 1u) != 0 ? 0 : 1;
   }
 }
 
 double CollisionChecker::sphere_kinematics(std::span<const double> configs, bool batch) {
   const Shared& s = *shared_;
   State& st = *state_;
-  AGP_DEMAND(s.nq > 0 && configs.size() % static_cast<std::size_t>(s.nq) == 0,
-             "sphere_kinematics: " << configs.size() << " values is not a multiple of nq = " << s.nq);
+  AGP_DEMAND(
+      s.nq > 0 && configs.size() % static_cast<std::size_t>(s.nq) == 0,
+      "sphere_kinematics: " << configs.size() << " values is not a multiple of nq = " << s.nq);
   const std::size_t count_total = configs.size() / static_cast<std::size_t>(s.nq);
   const KernelInput in = make_input(s, st);
   const int last = st.spheres.size() - 1;
@@ -913,13 +1032,15 @@ double CollisionChecker::sphere_kinematics(std::span<const double> configs, bool
     }
     return sum;
   }
-  for (std::size_t start = 0; start < count_total; start += kLanes) {
-    const int count = static_cast<int>(std::min<std::size_t>(kLanes, count_total - start));
+  const int width = st.batch->lanes;
+  const auto w = static_cast<std::size_t>(width);
+  for (std::size_t start = 0; start < count_total; start += w) {
+    const int count = static_cast<int>(std::min<std::size_t>(w, count_total - start));
     for (int l = 0; l < count; ++l)
-      put_lane(s, st.lanes, l, configs.data() + (start + static_cast<std::size_t>(l)) * static_cast<std::size_t>(s.nq));
-    load_lanes(s, st.lanes, st.ws8, count);
-    collision_detail::sphere_kinematics(in, st.ws8);
-    sum += static_cast<double>(collision_detail::lane(st.ws8.wx[static_cast<std::size_t>(last)], 0));
+      put_lane(
+          s, st.lanes, width, l,
+          configs.data() + (start + static_cast<std::size_t>(l)) * static_cast<std::size_t>(s.nq));
+    sum += static_cast<double>(st.batch->kinematics(in, *st.ws8.p, st.lanes.data(), count, last));
   }
   return sum;
 }
@@ -981,7 +1102,8 @@ std::vector<Contact> CollisionChecker::contacts(ConfigView q) const {
   for (const Body& b : bodies) {
     for (std::size_t o = 0; o < obstacles.size(); ++o) {
       if (allowed_for(st.allowed, static_cast<int>(o), b.id)) continue;
-      if (meets(b, obstacles[o].geometry, Iso3::Identity())) out.push_back({b.name, "obstacle '" + obstacles[o].name + "'"});
+      if (meets(b, obstacles[o].geometry, Iso3::Identity()))
+        out.push_back({b.name, "obstacle '" + obstacles[o].name + "'"});
     }
   }
   // Robot-static and robot-robot pairs.
@@ -997,7 +1119,8 @@ std::vector<Contact> CollisionChecker::contacts(ConfigView q) const {
       const Body& B = bodies[body_index[static_cast<std::size_t>(p.link_b)]];
       bool hit = false;
       for (std::size_t i = 0; i < A.c.size() && !hit; ++i)
-        for (std::size_t j = 0; j < B.c.size() && !hit; ++j) hit = (A.c[i] - B.c[j]).norm() <= A.r[i] + B.r[j];
+        for (std::size_t j = 0; j < B.c.size() && !hit; ++j)
+          hit = (A.c[i] - B.c[j]).norm() <= A.r[i] + B.r[j];
       if (hit) out.push_back({A.name, "link '" + B.name + "'"});
     } else {
       const Body& A = bodies[body_index[static_cast<std::size_t>(ma ? p.link_a : p.link_b)]];
@@ -1016,7 +1139,8 @@ std::vector<Contact> CollisionChecker::contacts(ConfigView q) const {
         if (b.id == kAttachedId || obj_touches(b.id)) continue;
         bool hit = false;
         for (std::size_t i = 0; i < O.c.size() && !hit; ++i)
-          for (std::size_t j = 0; j < b.c.size() && !hit; ++j) hit = (O.c[i] - b.c[j]).norm() <= O.r[i] + b.r[j];
+          for (std::size_t j = 0; j < b.c.size() && !hit; ++j)
+            hit = (O.c[i] - b.c[j]).norm() <= O.r[i] + b.r[j];
         if (hit) out.push_back({O.name, "link '" + b.name + "'"});
       }
       for (int k = 0; k < m.num_links(); ++k) {
@@ -1031,7 +1155,8 @@ std::vector<Contact> CollisionChecker::contacts(ConfigView q) const {
       const Iso3& X_WO = data.X_WL[static_cast<std::size_t>(obj_link)];
       for (const Body& b : bodies) {
         if (b.id == kAttachedId || obj_touches(b.id)) continue;
-        if (meets(b, st.attached->geometry, X_WO)) out.push_back({b.name, "attached object '" + st.attached->name + "'"});
+        if (meets(b, st.attached->geometry, X_WO))
+          out.push_back({b.name, "attached object '" + st.attached->name + "'"});
       }
     }
   }
@@ -1040,37 +1165,69 @@ std::vector<Contact> CollisionChecker::contacts(ConfigView q) const {
 
 // ---------------------------------------------------------------------------- accessors
 
-const CollisionCounters& CollisionChecker::counters() const { return state_->counters; }
-void CollisionChecker::reset_counters() { state_->counters = {}; }
-const CollisionSettings& CollisionChecker::settings() const { return shared_->settings; }
-double CollisionChecker::edge_resolution() const { return shared_->settings.edge_resolution; }
-const ConfigSpace& CollisionChecker::space() const { return state_->space; }
+const CollisionCounters& CollisionChecker::counters() const {
+  return state_->counters;
+}
+void CollisionChecker::reset_counters() {
+  state_->counters = {};
+}
+const CollisionSettings& CollisionChecker::settings() const {
+  return shared_->settings;
+}
+double CollisionChecker::edge_resolution() const {
+  return shared_->settings.edge_resolution;
+}
+const ConfigSpace& CollisionChecker::space() const {
+  return state_->space;
+}
 void CollisionChecker::set_space(const ConfigSpace& space) {
-  AGP_DEMAND(space.nq() == shared_->nq, "collision checker: space has nq = " << space.nq() << ", group '"
-                                                                           << shared_->group.name
-                                                                           << "' has " << shared_->nq);
+  AGP_DEMAND(space.nq() == shared_->nq, "collision checker: space has nq = "
+                                            << space.nq() << ", group '" << shared_->group.name
+                                            << "' has " << shared_->nq);
   state_->space = space;
 }
-const Model& CollisionChecker::model() const { return shared_->model; }
-const Group& CollisionChecker::group() const { return shared_->group; }
-const std::vector<int>& CollisionChecker::moving_links() const { return shared_->moving_links; }
+const Model& CollisionChecker::model() const {
+  return shared_->model;
+}
+const Group& CollisionChecker::group() const {
+  return shared_->group;
+}
+const std::vector<int>& CollisionChecker::moving_links() const {
+  return shared_->moving_links;
+}
 bool CollisionChecker::is_moving(int link) const {
-  return link >= 0 && link < shared_->model.num_links() && shared_->moving[static_cast<std::size_t>(link)];
+  return link >= 0 && link < shared_->model.num_links() &&
+         shared_->moving[static_cast<std::size_t>(link)];
 }
 const std::vector<Sphere>& CollisionChecker::link_spheres(int link) const {
-  AGP_DEMAND(link >= 0 && link < shared_->model.num_links(), "link_spheres: link index " << link << " out of range");
+  AGP_DEMAND(link >= 0 && link < shared_->model.num_links(),
+             "link_spheres: link index " << link << " out of range");
   return shared_->link_spheres[static_cast<std::size_t>(link)];
 }
-const std::vector<Sphere>& CollisionChecker::attached_spheres() const { return state_->attached_spheres; }
-const std::optional<AttachedObject>& CollisionChecker::attached() const { return state_->attached; }
-int CollisionChecker::num_robot_spheres() const { return shared_->spheres.size(); }
+const std::vector<Sphere>& CollisionChecker::attached_spheres() const {
+  return state_->attached_spheres;
+}
+const std::optional<AttachedObject>& CollisionChecker::attached() const {
+  return state_->attached;
+}
+int CollisionChecker::num_robot_spheres() const {
+  return shared_->spheres.size();
+}
 int CollisionChecker::num_spheres() const {
   return shared_->spheres.size() + static_cast<int>(state_->attached_spheres.size());
 }
-int CollisionChecker::num_obstacles() const { return static_cast<int>(state_->environment.obstacles.size()); }
-const Environment& CollisionChecker::environment() const { return state_->environment; }
-int CollisionChecker::num_static_primitives() const { return state_->num_static_primitives; }
-const std::vector<LinkPair>& CollisionChecker::link_pairs() const { return shared_->pairs; }
+int CollisionChecker::num_obstacles() const {
+  return static_cast<int>(state_->environment.obstacles.size());
+}
+const Environment& CollisionChecker::environment() const {
+  return state_->environment;
+}
+int CollisionChecker::num_static_primitives() const {
+  return state_->num_static_primitives;
+}
+const std::vector<LinkPair>& CollisionChecker::link_pairs() const {
+  return shared_->pairs;
+}
 std::vector<std::pair<int, int>> CollisionChecker::checked_pairs() const {
   std::vector<std::pair<int, int>> out;
   for (const LinkPair& p : shared_->pairs)
@@ -1082,7 +1239,11 @@ int CollisionChecker::count_pairs(PairRule rule) const {
   for (const LinkPair& p : shared_->pairs) n += p.rule == rule ? 1 : 0;
   return n;
 }
-const std::vector<std::string>& CollisionChecker::static_contacts() const { return state_->static_contacts; }
-const Iso3& CollisionChecker::X_WK() const { return shared_->X_WK; }
+const std::vector<std::string>& CollisionChecker::static_contacts() const {
+  return state_->static_contacts;
+}
+const Iso3& CollisionChecker::X_WK() const {
+  return shared_->X_WK;
+}
 
 }  // namespace agp

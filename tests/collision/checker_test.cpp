@@ -8,6 +8,7 @@
 #include <cmath>
 #include <numbers>
 
+#include "../../src/collision/kernel_batch.hpp"
 #include "agp/collision/collision_checker.hpp"
 #include "agp/core/error.hpp"
 #include "agp/core/random.hpp"
@@ -34,7 +35,8 @@ TEST(CollisionChecker, PairRulesOnAToyArm) {
   const Group g = test::toy_group(m);
   CollisionSettings s;
   s.self_collision_samples = 2000;
-  const CollisionChecker c(m, g, s, std::vector<std::pair<std::string, std::string>>{{"stub", "l2"}});
+  const CollisionChecker c(m, g, s,
+                           std::vector<std::pair<std::string, std::string>>{{"stub", "l2"}});
   EXPECT_EQ(c.link_pairs().size(), 9u);  // every pair of geometric links with one moving
   EXPECT_EQ(find_pair(c, "base", "l1").rule, PairRule::kAdjacent);
   EXPECT_EQ(find_pair(c, "l1", "stub").rule, PairRule::kAdjacent);
@@ -83,7 +85,9 @@ TEST(CollisionChecker, SelfCollisionOfTheFoldedArm) {
 TEST(CollisionChecker, RejectsUnknownDisabledPairsAndBadSettings) {
   const Model m = test::toy_arm();
   const Group g = test::toy_group(m);
-  EXPECT_THROW(CollisionChecker(m, g, {}, std::vector<std::pair<std::string, std::string>>{{"base", "nope"}}), Error);
+  EXPECT_THROW(CollisionChecker(m, g, {},
+                                std::vector<std::pair<std::string, std::string>>{{"base", "nope"}}),
+               Error);
   EXPECT_THROW(CollisionChecker(m, g, {}, std::vector<std::pair<int, int>>{{0, 99}}), Error);
   CollisionSettings bad;
   bad.edge_resolution = -1;
@@ -119,9 +123,11 @@ TEST_F(PendulumEdge, FindsAMidEdgeCollisionInTheFirstBatch) {
   EXPECT_FALSE(c.is_valid(mid));
   c.reset_counters();
   EXPECT_FALSE(c.is_motion_valid(a, b));
-  // Bisection order puts t = 1/2 first: one kernel run of eight configurations.
+  // Bisection order puts t = 1/2 first: one kernel run of one batch (8 configurations, 16 with
+  // AVX-512; 19 interior configurations in all).
+  const auto width = static_cast<unsigned>(agp::collision_detail::batch_kernel().lanes);
   EXPECT_EQ(c.counters().motion_checks, 1u);
-  EXPECT_EQ(c.counters().motion_configs, 8u);
+  EXPECT_EQ(c.counters().motion_configs, width);
   EXPECT_EQ(c.counters().kernel_runs, 1u);
   EXPECT_EQ(c.counters().config_checks, 0u);
 
@@ -130,18 +136,19 @@ TEST_F(PendulumEdge, FindsAMidEdgeCollisionInTheFirstBatch) {
   const LastValid lv = c.last_valid(a, b);
   EXPECT_FALSE(lv.valid);
   EXPECT_DOUBLE_EQ(lv.fraction, 9.0 / 20.0);
-  EXPECT_EQ(c.counters().motion_configs, 16u);  // two runs: t = 1..8 and 9..16
+  EXPECT_EQ(c.counters().motion_configs, 16u);  // 8 lanes: t = 1..8 and 9..16; 16 lanes: 1..16
 
   // A free edge: every interior configuration is checked, endpoints are not.
   c.reset_counters();
   const std::vector<double> c0{-1.0}, c1{-0.2};
   EXPECT_TRUE(c.is_motion_valid(c0, c1));
   EXPECT_EQ(c.counters().motion_configs, 15u);  // n = 16 segments, 15 interior configurations
-  EXPECT_EQ(c.counters().kernel_runs, 2u);
+  EXPECT_EQ(c.counters().kernel_runs, width == 8u ? 2u : 1u);
   const LastValid all = c.last_valid(c0, c1);
   EXPECT_TRUE(all.valid);
   EXPECT_EQ(all.fraction, 1.0);
-  // Collision only at b: is_motion_valid does not see it (endpoints are the caller's), last_valid does.
+  // Collision only at b: is_motion_valid does not see it (endpoints are the caller's), last_valid
+  // does.
   const std::vector<double> near{0.3};
   EXPECT_TRUE(c.is_motion_valid(near, mid));
   const LastValid to_mid = c.last_valid(near, mid);
@@ -165,7 +172,8 @@ TEST_F(PendulumEdge, FindsACollisionAnywhereAlongTheEdge) {
     const double theta = 0.05 * i;
     env.add_sphere("dot", 0.01, test::at(std::cos(theta), std::sin(theta), 0.0));
     c.set_environment(env);
-    EXPECT_FALSE(c.is_motion_valid(std::vector<double>{0.0}, std::vector<double>{1.0})) << "i = " << i;
+    EXPECT_FALSE(c.is_motion_valid(std::vector<double>{0.0}, std::vector<double>{1.0}))
+        << "i = " << i;
     const LastValid lv = c.last_valid(std::vector<double>{0.0}, std::vector<double>{1.0});
     EXPECT_FALSE(lv.valid);
     EXPECT_DOUBLE_EQ(lv.fraction, (i - 1) / 20.0);
@@ -190,11 +198,13 @@ TEST(CollisionChecker, CountersCount) {
   EXPECT_EQ(c.counters().config_checks, 10u);
   EXPECT_EQ(c.counters().kernel_runs, 10u);
   EXPECT_GE(c.counters().link_tests, 10u);
-  for (int i = 0; i < 10; ++i) space.sample_uniform(rng, std::span<double>(many).subspan(3 * static_cast<std::size_t>(i), 3));
+  for (int i = 0; i < 10; ++i)
+    space.sample_uniform(rng, std::span<double>(many).subspan(3 * static_cast<std::size_t>(i), 3));
   std::vector<std::uint8_t> ok(10);
   c.check_many(many, ok);
   EXPECT_EQ(c.counters().config_checks, 20u);
-  EXPECT_EQ(c.counters().kernel_runs, 12u);  // 10 + two batches (8 + 2)
+  // 10 + two batches (8 + 2), or one of 16 lanes (AVX-512)
+  EXPECT_EQ(c.counters().kernel_runs, agp::collision_detail::batch_kernel().lanes == 8 ? 12u : 11u);
   const CollisionCounters before = c.counters();
   space.sample_uniform(rng, q);
   space.sample_uniform(rng, q2);
@@ -226,27 +236,41 @@ TEST(CollisionChecker, ScalarBatchAndReferenceAgree) {
   for (int scene = 0; scene < 20; ++scene) {
     Environment env;
     for (int i = 0; i < 6; ++i) {
-      Iso3 X = test::at(0.3 + rng.uniform(-0.8, 0.8), -0.2 + rng.uniform(-0.8, 0.8), 0.1 + rng.uniform(-0.3, 0.4));
-      X.linear() = Quat(rng.normal(), rng.normal(), rng.normal(), rng.normal()).normalized().toRotationMatrix();
+      Iso3 X = test::at(0.3 + rng.uniform(-0.8, 0.8), -0.2 + rng.uniform(-0.8, 0.8),
+                        0.1 + rng.uniform(-0.3, 0.4));
+      X.linear() = Quat(rng.normal(), rng.normal(), rng.normal(), rng.normal())
+                       .normalized()
+                       .toRotationMatrix();
       const double a = rng.uniform(0.03, 0.15), b = rng.uniform(0.03, 0.3);
       switch (i % 4) {
-        case 0: env.add_box("b" + std::to_string(i), Vec3(a, b, a + 0.02), X); break;
-        case 1: env.add_sphere("s" + std::to_string(i), a, X); break;
-        case 2: env.add_cylinder("c" + std::to_string(i), a, b, X); break;
-        default: env.add_capsule("k" + std::to_string(i), a, b, X); break;
+        case 0:
+          env.add_box("b" + std::to_string(i), Vec3(a, b, a + 0.02), X);
+          break;
+        case 1:
+          env.add_sphere("s" + std::to_string(i), a, X);
+          break;
+        case 2:
+          env.add_cylinder("c" + std::to_string(i), a, b, X);
+          break;
+        default:
+          env.add_capsule("k" + std::to_string(i), a, b, X);
+          break;
       }
     }
     c.set_environment(env);
     ASSERT_TRUE(c.static_contacts().empty() || true);
     const int n = 200;
     std::vector<double> qs(static_cast<std::size_t>(3 * n));
-    for (int i = 0; i < n; ++i) c.space().sample_uniform(rng, std::span<double>(qs).subspan(3 * static_cast<std::size_t>(i), 3));
+    for (int i = 0; i < n; ++i)
+      c.space().sample_uniform(rng,
+                               std::span<double>(qs).subspan(3 * static_cast<std::size_t>(i), 3));
     std::vector<std::uint8_t> batch(static_cast<std::size_t>(n));
     c.check_many(qs, batch);
     for (int i = 0; i < n; ++i) {
       const ConfigView q(qs.data() + 3 * i, 3);
       const bool scalar = c.is_valid(q);
-      ASSERT_EQ(scalar, batch[static_cast<std::size_t>(i)] == 1) << "scene " << scene << " config " << i;
+      ASSERT_EQ(scalar, batch[static_cast<std::size_t>(i)] == 1)
+          << "scene " << scene << " config " << i;
       const bool reference = c.contacts(q).empty();
       ASSERT_EQ(scalar, reference) << "scene " << scene << " config " << i;
       in_collision += scalar ? 0 : 1;
@@ -284,7 +308,8 @@ TEST(CollisionChecker, AttachedObjectCollidesWithWorldAndBody) {
   AttachedObject cup;
   cup.name = "cup";
   cup.link = l2;
-  cup.geometry = test::cylinder(0.04, 0.2, test::at(0.35, 0, 0.15));  // standing on l2, top at z = 0.35
+  cup.geometry =
+      test::cylinder(0.04, 0.2, test::at(0.35, 0, 0.15));  // standing on l2, top at z = 0.35
   c.set_attached(cup);
   EXPECT_GT(c.num_spheres(), c.num_robot_spheres());
   EXPECT_FALSE(c.is_valid(q0));  // the cup reaches the lamp
@@ -310,7 +335,8 @@ TEST(CollisionChecker, AttachedObjectCollidesWithWorldAndBody) {
   c.set_attached(peg);
   EXPECT_TRUE(c.is_valid(q0));
   // Reaching into the static base: in collision unless the base is a touch link.
-  peg.geometry = test::sphere(0.015, test::at(-0.45, 0, -0.07));  // at (0.05, 0, 0.03), in the base box
+  peg.geometry =
+      test::sphere(0.015, test::at(-0.45, 0, -0.07));  // at (0.05, 0, 0.03), in the base box
   peg.touch_links = {};
   c.set_attached(peg);
   EXPECT_FALSE(c.is_valid(q0));

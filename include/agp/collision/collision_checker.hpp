@@ -54,7 +54,8 @@ struct CollisionCounters {
   std::uint64_t motion_checks = 0;   // edges checked (is_motion_valid, last_valid)
   std::uint64_t motion_configs = 0;  // configurations checked along those edges
   std::uint64_t kernel_runs = 0;     // FK + collision kernel runs (1 or 8 configurations each)
-  std::uint64_t link_tests = 0;      // broad phase: link bounding sphere vs obstacle or link,
+  std::uint64_t link_tests = 0;      // broad phase: link or chunk bounding sphere vs hierarchy
+                                     // box, obstacle, link or chunk (docs/collision.md),
                                      // counted per configuration (x8 for a full batch)
   std::uint64_t sphere_tests = 0;    // narrow phase: robot sphere vs primitive or sphere, ditto
 
