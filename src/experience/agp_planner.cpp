@@ -27,6 +27,8 @@ std::string_view to_string(InsertDecision d) {
       return "skipped_unsolved";
     case InsertDecision::kSkippedSimilar:
       return "skipped_similar";
+    case InsertDecision::kSkippedTrivial:
+      return "skipped_trivial";
     case InsertDecision::kSkippedFull:
       return "skipped_full";
     case InsertDecision::kSkippedReadOnly:
@@ -37,8 +39,9 @@ std::string_view to_string(InsertDecision d) {
   return "unknown";
 }
 
-InsertDecision insertion_decision(bool solved, const ExampleMatch& example, std::size_t db_size,
-                                  bool db_writable, const TaskComparisonSettings& comparison,
+InsertDecision insertion_decision(bool solved, bool has_attractors, const ExampleMatch& example,
+                                  std::size_t db_size, bool db_writable,
+                                  const TaskComparisonSettings& comparison,
                                   const ConcisenessSettings& conciseness) {
   if (!solved) return InsertDecision::kSkippedUnsolved;
   if (example.found()) {
@@ -47,6 +50,7 @@ InsertDecision insertion_decision(bool solved, const ExampleMatch& example, std:
     const double limit = conciseness.guided_insert_fraction * comparison.max_distance;
     if (!(example.distance.total > limit)) return InsertDecision::kSkippedSimilar;
   }
+  if (!has_attractors) return InsertDecision::kSkippedTrivial;
   if (conciseness.max_entries > 0 && db_size >= conciseness.max_entries)
     return InsertDecision::kSkippedFull;
   if (!db_writable) return InsertDecision::kSkippedReadOnly;

@@ -170,7 +170,8 @@ TEST_F(AgpPlannerTest, SequenceReusesExamplesAndTheDatabaseStaysConcise) {
     (r.guided() ? guided : scratch)++;
     // The rule, checked against the result.
     EXPECT_EQ(r.decision,
-              insertion_decision(true, r.example, r.db_entries - (r.inserted() ? 1 : 0), true,
+              insertion_decision(true, !r.extraction.indices.empty(), r.example,
+                                 r.db_entries - (r.inserted() ? 1 : 0), true,
                                  agp.settings().comparison, agp.settings().conciseness));
     // The extraction ran on the raw path and its chain is collision-free (validation step).
     const Path& raw = r.plan.raw_path;
@@ -341,19 +342,26 @@ TEST(InsertionDecision, TheConcisenessRule) {
   near.distance.total = 0.9;
   ExampleMatch far = near;
   far.distance.total = 1.1;
-  EXPECT_EQ(insertion_decision(false, none, 0, true, cmp, c), InsertDecision::kSkippedUnsolved);
-  EXPECT_EQ(insertion_decision(true, none, 0, true, cmp, c), InsertDecision::kInsertedScratch);
-  EXPECT_EQ(insertion_decision(true, near, 5, true, cmp, c), InsertDecision::kSkippedSimilar);
-  EXPECT_EQ(insertion_decision(true, far, 5, true, cmp, c), InsertDecision::kInsertedNovel);
-  EXPECT_EQ(insertion_decision(true, none, 5, false, cmp, c), InsertDecision::kSkippedReadOnly);
+  EXPECT_EQ(insertion_decision(false, true, none, 0, true, cmp, c),
+            InsertDecision::kSkippedUnsolved);
+  // A straight path leaves nothing to guide with: not stored, scratch or not.
+  EXPECT_EQ(insertion_decision(true, false, none, 0, true, cmp, c),
+            InsertDecision::kSkippedTrivial);
+  EXPECT_EQ(insertion_decision(true, false, far, 5, true, cmp, c), InsertDecision::kSkippedTrivial);
+  EXPECT_EQ(insertion_decision(true, true, none, 0, true, cmp, c),
+            InsertDecision::kInsertedScratch);
+  EXPECT_EQ(insertion_decision(true, true, near, 5, true, cmp, c), InsertDecision::kSkippedSimilar);
+  EXPECT_EQ(insertion_decision(true, true, far, 5, true, cmp, c), InsertDecision::kInsertedNovel);
+  EXPECT_EQ(insertion_decision(true, true, none, 5, false, cmp, c),
+            InsertDecision::kSkippedReadOnly);
   c.max_entries = 5;
-  EXPECT_EQ(insertion_decision(true, none, 5, true, cmp, c), InsertDecision::kSkippedFull);
+  EXPECT_EQ(insertion_decision(true, true, none, 5, true, cmp, c), InsertDecision::kSkippedFull);
   c.max_entries = 0;
   c.guided_insert_fraction = 1.0;  // scratch tasks only
-  EXPECT_EQ(insertion_decision(true, far, 5, true, cmp, c), InsertDecision::kSkippedSimilar);
+  EXPECT_EQ(insertion_decision(true, true, far, 5, true, cmp, c), InsertDecision::kSkippedSimilar);
   cmp.max_distance = std::numeric_limits<double>::infinity();
   c.guided_insert_fraction = 0.5;
-  EXPECT_EQ(insertion_decision(true, far, 5, true, cmp, c), InsertDecision::kSkippedSimilar);
+  EXPECT_EQ(insertion_decision(true, true, far, 5, true, cmp, c), InsertDecision::kSkippedSimilar);
   EXPECT_EQ(to_string(InsertDecision::kInsertedNovel), "inserted_novel");
 }
 

@@ -14,6 +14,10 @@
 // Conciseness rule (thesis 2.3.1: "to keep the database concise ... tasks that are generated
 // from scratch always have the priority to be stored"):
 //   * a task that was not solved is never stored;
+//   * a task whose raw path yields no attractor (start and goal joined by one straight edge, or
+//     a path LineTracking finds straight) is not stored: guided planning with no attractor is
+//     plain RRT-Connect, so the entry could never guide anything, and its SQLite insert would
+//     cost more than the query (unstructured scenes, where most tasks are this easy);
 //   * a task planned from scratch (no example close enough) is always stored: by construction
 //     it is farther than max_distance from every stored task, so it covers new ground;
 //   * a guided task is stored only when its example was far, i.e. dist(T, T') >
@@ -77,6 +81,7 @@ enum class InsertDecision : std::uint8_t {
   kInsertedNovel,    // guided, example far enough: stored
   kSkippedUnsolved,  // not solved: nothing to store
   kSkippedSimilar,   // guided, close to its example: not stored (conciseness)
+  kSkippedTrivial,   // no attractor to store (the path is straight)
   kSkippedFull,      // max_entries reached
   kSkippedReadOnly,  // the database is read-only
   kFailed,           // the database refused the write (db_error says why); nothing stored
@@ -104,8 +109,10 @@ struct AgpResult {
 };
 
 // Line 4's rule, on its own (see the header comment).
-InsertDecision insertion_decision(bool solved, const ExampleMatch& example, std::size_t db_size,
-                                  bool db_writable, const TaskComparisonSettings& comparison,
+// `has_attractors`: the solution yielded at least one attractor (besides any endpoints).
+InsertDecision insertion_decision(bool solved, bool has_attractors, const ExampleMatch& example,
+                                  std::size_t db_size, bool db_writable,
+                                  const TaskComparisonSettings& comparison,
                                   const ConcisenessSettings& conciseness);
 
 class AgpPlanner {
@@ -187,9 +194,10 @@ AgpResult AgpPlanner::plan(C& checker, const Environment& environment, ConfigVie
   }
 
   // Line 4: DBINSERTTASK under the conciseness rule.
-  result.decision =
-      insertion_decision(result.plan.solved(), result.example, database_.size(),
-                         database_.writable(), settings_.comparison, settings_.conciseness);
+  const std::size_t endpoints = settings_.extraction.include_endpoints ? 2 : 0;
+  result.decision = insertion_decision(
+      result.plan.solved(), result.extraction.indices.size() > endpoints, result.example,
+      database_.size(), database_.writable(), settings_.comparison, settings_.conciseness);
   if (result.inserted()) {
     insert(result, make_record(start, goal, std::move(obstacles), result.plan.raw_path,
                                result.extraction, result.example));
