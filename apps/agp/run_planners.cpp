@@ -183,19 +183,35 @@ class OmplQueryPlanner final : public QueryPlanner {
     s.time_limit_s = o.time_limit_s;
     s.max_iterations = o.max_iterations;
     peer_ = std::make_unique<OmplPlannerPeer>(peer, checker.space(), checker, s);
+    time_limit_s_ = o.time_limit_s;
   }
   const std::string& name() const override { return name_; }
   QueryOutcome solve(const Task& task, std::uint64_t /*seed: OMPL's is process-global*/) override {
     QueryOutcome out;
-    OmplPeerResult r = peer_->solve(as_config(task.start), as_config(task.goal));
-    out.time_s = r.time_s;
+    // A path that fails our fine re-validation is not a success. agp's planners prune the
+    // failing edge and search on; OMPL cannot, so it plans again in the time left (the same
+    // budget and the same validation as ours), counting every attempt.
+    OmplPeerResult r = peer_->solve(as_config(task.start), as_config(task.goal), time_limit_s_);
+    double spent = r.time_s;
+    std::uint64_t checks = r.collision_checks, iterations = r.iterations;
+    int attempts = 1;
+    while (r.status == PlanStatus::kSolved && r.fine_validated && !r.fine_valid &&
+           spent < time_limit_s_) {
+      r = peer_->solve(as_config(task.start), as_config(task.goal), time_limit_s_ - spent);
+      spent += r.time_s;
+      checks += r.collision_checks;
+      iterations += r.iterations;
+      ++attempts;
+    }
+    out.time_s = spent;
     out.status = r.status;
     out.message = r.message;
-    // A path that fails our fine re-validation is not a success (OMPL cannot repair it).
     if (r.status == PlanStatus::kSolved && r.fine_validated && !r.fine_valid) {
       out.status = PlanStatus::kTimeout;
-      out.message = "OMPL path failed fine re-validation";
+      out.message = "OMPL paths failed fine re-validation " + std::to_string(attempts) + " times";
     }
+    r.collision_checks = checks;
+    r.iterations = iterations;
     out.collision_checks = r.collision_checks;
     out.nodes = r.tree_nodes;
     out.iterations = r.iterations;
@@ -211,6 +227,7 @@ class OmplQueryPlanner final : public QueryPlanner {
  private:
   std::string name_;
   int nq_;
+  double time_limit_s_ = 0.0;
   std::unique_ptr<OmplPlannerPeer> peer_;
 };
 #endif
