@@ -746,8 +746,26 @@ CREATE TABLE tasks (
 
 struct TaskDatabase::Sqlite {
   sqlite3* db = nullptr;
+  // Prepared once, reused by every insert (preparing costs about as much as the insert).
+  sqlite3_stmt* begin = nullptr;
+  sqlite3_stmt* insert = nullptr;
+  sqlite3_stmt* commit = nullptr;
   ~Sqlite() {
+    for (sqlite3_stmt* st : {begin, insert, commit}) sqlite3_finalize(st);
     if (db != nullptr) sqlite3_close_v2(db);
+  }
+  sqlite3_stmt* prepared(sqlite3_stmt*& slot, const char* sql, const std::string& file) {
+    if (slot == nullptr && sqlite3_prepare_v2(db, sql, -1, &slot, nullptr) != SQLITE_OK)
+      AGP_THROW("task database '" << file << "': " << sqlite3_errmsg(db) << " (in: " << sql << ")");
+    sqlite3_reset(slot);
+    sqlite3_clear_bindings(slot);
+    return slot;
+  }
+  void step_done(sqlite3_stmt* st, const std::string& file) {
+    const int rc = sqlite3_step(st);
+    sqlite3_reset(st);
+    if (rc != SQLITE_DONE && rc != SQLITE_ROW)
+      AGP_THROW("task database '" << file << "': " << sqlite3_errmsg(db));
   }
 };
 
@@ -877,10 +895,9 @@ TaskDatabase::TaskDatabase(const std::string& path, const ConfigSpace& space,
       their_cap != std::to_string(options_.frames.max_per_frame)) {
     AGP_THROW("task database '" << file << "' stores obstacles in frame " << their_frame
                                 << " with range " << their_range << " m, at most " << their_cap
-                                << " per frame, not in frame "
-                                << to_string(options_.frames.frame) << " with range "
-                                << format_range(options_.frames.range) << " m, at most "
-                                << options_.frames.max_per_frame
+                                << " per frame, not in frame " << to_string(options_.frames.frame)
+                                << " with range " << format_range(options_.frames.range)
+                                << " m, at most " << options_.frames.max_per_frame
                                 << " per frame; use the same settings or another database");
   }
 
@@ -965,14 +982,14 @@ std::int64_t TaskDatabase::insert(TaskRecord record) {
   const std::string obstacles = obstacles_to_json(record.obstacles).dump();
 
   // One transaction per task: either the whole row is committed or nothing is.
-  exec(db, "BEGIN IMMEDIATE", file);
+  db_->step_done(db_->prepared(db_->begin, "BEGIN IMMEDIATE", file), file);
   try {
-    Statement s(db,
-                "INSERT INTO tasks (created_at, scenario, source, example_id, nq, init, goal, "
-                "num_attractors, attractors, validation_insertions, obstacles) "
-                "VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11)",
-                file);
-    sqlite3_stmt* st = s.get();
+    sqlite3_stmt* st = db_->prepared(
+        db_->insert,
+        "INSERT INTO tasks (created_at, scenario, source, example_id, nq, init, goal, "
+        "num_attractors, attractors, validation_insertions, obstacles) "
+        "VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11)",
+        file);
     const std::string source(to_string(record.source));
     sqlite3_bind_text(st, 1, record.created_at.c_str(), -1, SQLITE_TRANSIENT);
     sqlite3_bind_text(st, 2, record.scenario.c_str(), -1, SQLITE_TRANSIENT);
@@ -989,9 +1006,9 @@ std::int64_t TaskDatabase::insert(TaskRecord record) {
                       SQLITE_TRANSIENT);
     sqlite3_bind_int(st, 10, record.validation_insertions);
     sqlite3_bind_text(st, 11, obstacles.c_str(), -1, SQLITE_TRANSIENT);
-    s.step(file);
+    db_->step_done(st, file);
     record.id = sqlite3_last_insert_rowid(db);
-    exec(db, "COMMIT", file);
+    db_->step_done(db_->prepared(db_->commit, "COMMIT", file), file);
   } catch (...) {
     sqlite3_exec(db, "ROLLBACK", nullptr, nullptr, nullptr);
     throw;
