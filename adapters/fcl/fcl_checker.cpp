@@ -34,7 +34,7 @@ std::shared_ptr<fcl::CollisionGeometryd> make_shape(const Geometry& g) {
 
 struct Object {
   std::string name;
-  int link = -1;          // owning link, -1 for obstacles and the attached object
+  int link = -1;  // owning link, -1 for obstacles and the attached object
   Iso3 X_LG = Iso3::Identity();
   std::unique_ptr<fcl::CollisionObjectd> fcl;
 };
@@ -70,7 +70,7 @@ struct FclChecker::Impl {
   Data data;
   VecX q_full;
   std::vector<std::pair<int, int>> pairs;
-  std::vector<Object> links;                  // every link geometry
+  std::vector<Object> links;                   // every link geometry
   std::vector<std::vector<int>> link_objects;  // per link: indices into links
   std::vector<Object> obstacles;
   std::vector<std::vector<std::string>> allowed;  // per obstacle: link / object names
@@ -95,28 +95,36 @@ struct FclChecker::Impl {
   }
 
   void update(ConfigView q) {
-    AGP_DEMAND(static_cast<int>(q.size()) == group.nq, "FCL oracle: configuration has "
-                                                           << q.size() << " values, group '"
-                                                           << group.name << "' has nq = " << group.nq);
+    AGP_DEMAND(static_cast<int>(q.size()) == group.nq,
+               "FCL oracle: configuration has " << q.size() << " values, group '" << group.name
+                                                << "' has nq = " << group.nq);
     group.to_full(model, q, q_full);
-    forward_kinematics(model, ConfigView(q_full.data(), static_cast<std::size_t>(q_full.size())), data);
+    forward_kinematics(model, ConfigView(q_full.data(), static_cast<std::size_t>(q_full.size())),
+                       data);
     for (Object& o : links)
-      if (moving[static_cast<std::size_t>(o.link)]) place(o, data.X_WL[static_cast<std::size_t>(o.link)]);
-    if (attached_object) place(*attached_object, data.X_WL[static_cast<std::size_t>(attached->link)]);
+      if (moving[static_cast<std::size_t>(o.link)])
+        place(o, data.X_WL[static_cast<std::size_t>(o.link)]);
+    if (attached_object)
+      place(*attached_object, data.X_WL[static_cast<std::size_t>(attached->link)]);
   }
 
-  bool attached_moving() const { return attached && moving[static_cast<std::size_t>(attached->link)]; }
+  bool attached_moving() const {
+    return attached && moving[static_cast<std::size_t>(attached->link)];
+  }
 
   // Poses of everything at the held posture, and the constant contacts.
   void update_static() {
     group.to_full(model, ConfigView(q_group_zero.data(), q_group_zero.size()), q_full);
-    forward_kinematics(model, ConfigView(q_full.data(), static_cast<std::size_t>(q_full.size())), data);
+    forward_kinematics(model, ConfigView(q_full.data(), static_cast<std::size_t>(q_full.size())),
+                       data);
     for (Object& o : links) place(o, data.X_WL[static_cast<std::size_t>(o.link)]);
-    if (attached_object) place(*attached_object, data.X_WL[static_cast<std::size_t>(attached->link)]);
+    if (attached_object)
+      place(*attached_object, data.X_WL[static_cast<std::size_t>(attached->link)]);
     static_contacts.clear();
     for (std::size_t i = 0; i < obstacles.size(); ++i) {
       for (const Object& l : links)
-        if (!moving[static_cast<std::size_t>(l.link)] && !allowed_contact(i, l.name) && collide(l, obstacles[i]))
+        if (!moving[static_cast<std::size_t>(l.link)] && !allowed_contact(i, l.name) &&
+            collide(l, obstacles[i]))
           static_contacts.emplace_back(l.name, obstacles[i].name);
       if (attached_object && !attached_moving() && !allowed_contact(i, attached_object->name) &&
           collide(*attached_object, obstacles[i]))
@@ -136,7 +144,8 @@ struct FclChecker::Impl {
         if (collide(l, obstacles[i]) && visit(l.name, obstacles[i].name)) return;
       }
       if (attached_moving() && !allowed_contact(i, attached_object->name) &&
-          collide(*attached_object, obstacles[i]) && visit(attached_object->name, obstacles[i].name))
+          collide(*attached_object, obstacles[i]) &&
+          visit(attached_object->name, obstacles[i].name))
         return;
     }
     for (const auto& [a, b] : pairs) {
@@ -156,7 +165,8 @@ struct FclChecker::Impl {
   }
 };
 
-FclChecker::FclChecker(const Model& model, const Group& group, std::vector<std::pair<int, int>> checked_pairs)
+FclChecker::FclChecker(const Model& model, const Group& group,
+                       std::vector<std::pair<int, int>> checked_pairs)
     : impl_(std::make_unique<Impl>(model, group)) {
   Impl& im = *impl_;
   im.link_objects.resize(static_cast<std::size_t>(model.num_links()));
@@ -164,7 +174,8 @@ FclChecker::FclChecker(const Model& model, const Group& group, std::vector<std::
   for (int k : group.joints)
     if (model.joint(k).type != JointType::kFixed) im.moving[static_cast<std::size_t>(k)] = 1;
   for (int k = 1; k < model.num_links(); ++k)
-    if (im.moving[static_cast<std::size_t>(model.parent_link(k))]) im.moving[static_cast<std::size_t>(k)] = 1;
+    if (im.moving[static_cast<std::size_t>(model.parent_link(k))])
+      im.moving[static_cast<std::size_t>(k)] = 1;
   // Any group configuration serves to pose the static links: the held posture decides them.
   im.q_group_zero.assign(static_cast<std::size_t>(group.nq), 0.0);
   group.from_full(model, group.fixed_posture, im.q_group_zero);
@@ -215,7 +226,8 @@ void FclChecker::set_attached(std::optional<AttachedObject> object) {
   im.attached_object.reset();
   if (object) {
     AGP_DEMAND(object->link >= 0 && object->link < im.model.num_links(),
-               "FCL oracle: attached object '" << object->name << "' link " << object->link << " out of range");
+               "FCL oracle: attached object '" << object->name << "' link " << object->link
+                                               << " out of range");
     validate_geometry(object->geometry, "attached object '" + object->name + "'");
     im.attached_object = make_object(object->name, -1, object->geometry);
   }

@@ -52,7 +52,8 @@ VecX parse_config(const std::string& text, int nq, const char* what) {
 
 nlohmann::json path_json(const Path& p) {
   nlohmann::json a = nlohmann::json::array();
-  for (std::size_t i = 0; i < p.size(); ++i) a.push_back(std::vector<double>(p[i].begin(), p[i].end()));
+  for (std::size_t i = 0; i < p.size(); ++i)
+    a.push_back(std::vector<double>(p[i].begin(), p[i].end()));
   return a;
 }
 
@@ -76,10 +77,10 @@ int run_plan(const PlanOptions& o) {
   auto planner = make_planner(o.planner, scenario, checker, po);
   const std::uint64_t task_seed = Rng::derive(seed, static_cast<std::uint64_t>(o.task)).next();
   QueryOutcome q = planner->solve(task, task_seed);
-  const double ee = q.status == PlanStatus::kSolved
-                        ? end_effector_path_length(scenario, checker.space(), q.path,
-                                                   checker.edge_resolution())
-                        : 0.0;
+  const double ee =
+      q.status == PlanStatus::kSolved
+          ? end_effector_path_length(scenario, checker.space(), q.path, checker.edge_resolution())
+          : 0.0;
 
   std::vector<std::string> joints;
   for (int k : scenario.group.joints) joints.push_back(scenario.model.joint(k).name);
@@ -121,11 +122,14 @@ int run_plan(const PlanOptions& o) {
 void add_plan_command(CLI::App& app, Runner& run) {
   auto o = std::make_shared<PlanOptions>();
   auto* sub = app.add_subcommand("plan", "Plan one task of a scenario and write the path (JSON)");
-  sub->add_option("--scenario", o->scenario, "Scenario file (YAML)")->required()->check(CLI::ExistingFile);
+  sub->add_option("--scenario", o->scenario, "Scenario file (YAML)")
+      ->required()
+      ->check(CLI::ExistingFile);
   sub->add_option("--task", o->task, "Task index in the scenario's sequence");
   sub->add_option("--seed", o->seed, "Task sequence seed (default: the scenario's)")
       ->each([o](const std::string&) { o->seed_given = true; });
-  sub->add_option("--start", o->start, "Start configuration, comma-separated (overrides the task's)");
+  sub->add_option("--start", o->start,
+                  "Start configuration, comma-separated (overrides the task's)");
   sub->add_option("--goal", o->goal, "Goal configuration, comma-separated (overrides the task's)");
   std::string help = "Planner:";
   for (const auto& p : known_planners()) help += " " + p;

@@ -8,7 +8,9 @@ namespace agp {
 
 namespace {
 
-double half_length(const Geometry& g) { return 0.5 * g.length; }
+double half_length(const Geometry& g) {
+  return 0.5 * g.length;
+}
 
 // The core of a primitive for GJK: spheres and capsules are a point and a segment grown by a
 // radius (their distances then come out exact); boxes and cylinders are their own core.
@@ -144,9 +146,11 @@ bool origin_outside_face(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3
 
 Vec3 closest_tetrahedron(Simplex& s, bool& inside) {
   const Vec3 a = s.w[0], b = s.w[1], c = s.w[2], d = s.w[3];
-  const Vec3* faces[4][4] = {{&a, &b, &c, &d}, {&a, &c, &d, &b}, {&a, &d, &b, &c}, {&b, &d, &c, &a}};
+  const Vec3* faces[4][4] = {
+      {&a, &b, &c, &d}, {&a, &c, &d, &b}, {&a, &d, &b, &c}, {&b, &d, &c, &a}};
   // A flat tetrahedron has no inside: take the closest of its faces.
-  const double scale = std::max({(b - a).squaredNorm(), (c - a).squaredNorm(), (d - a).squaredNorm()});
+  const double scale =
+      std::max({(b - a).squaredNorm(), (c - a).squaredNorm(), (d - a).squaredNorm()});
   const double vol6 = (b - a).dot((c - a).cross(d - a));
   const bool flat = std::abs(vol6) <= 1e-12 * scale * std::sqrt(scale);
   inside = !flat;

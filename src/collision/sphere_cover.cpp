@@ -19,7 +19,8 @@ double quarter_max(double A, double B) {
 }
 
 void demand_positive(double x, const char* what) {
-  AGP_DEMAND(std::isfinite(x) && x > 0.0, "sphere cover: " << what << " must be positive and finite, got " << x);
+  AGP_DEMAND(std::isfinite(x) && x > 0.0,
+             "sphere cover: " << what << " must be positive and finite, got " << x);
 }
 
 }  // namespace
@@ -139,10 +140,10 @@ std::vector<Sphere> cover_box(const Vec3& size, double e) {
       }
     }
   }
-  AGP_DEMAND(best <= kMaxCoverSpheres, "sphere cover: box " << size.transpose()
-                                                              << " needs more than " << kMaxCoverSpheres
-                                                              << " spheres at max_sphere_excess " << e
-                                                              << " m; raise max_sphere_excess");
+  AGP_DEMAND(best <= kMaxCoverSpheres, "sphere cover: box "
+                                           << size.transpose() << " needs more than "
+                                           << kMaxCoverSpheres << " spheres at max_sphere_excess "
+                                           << e << " m; raise max_sphere_excess");
   std::vector<double> centres[3], halves[3];
   for (int i = 0; i < 3; ++i) {
     centres[i] = axis_centres(H[i], chosen[i]);
@@ -204,13 +205,15 @@ double slab_excess(const Geometry& g, const DiskPattern& p, double zc, double hz
   double excess = ball_excess(g, Vec3(0.0, 0.0, zc), std::hypot(w, hz));
   for (int i = 1; i < p.n_r; ++i) {
     double rho_c = 0.0, planar2 = 0.0;
-    sector_ball(i * w, (i + 1) * w, std::numbers::pi / ring_sectors(i, p.multiplier), rho_c, planar2);
+    sector_ball(i * w, (i + 1) * w, std::numbers::pi / ring_sectors(i, p.multiplier), rho_c,
+                planar2);
     excess = std::max(excess, ball_excess(g, Vec3(rho_c, 0.0, zc), std::sqrt(planar2 + hz * hz)));
   }
   return excess;
 }
 
-void emit_slab(const Geometry& g, const DiskPattern& p, double zc, double hz, std::vector<Sphere>& out) {
+void emit_slab(const Geometry& g, const DiskPattern& p, double zc, double hz,
+               std::vector<Sphere>& out) {
   const double w = g.radius / p.n_r;
   out.push_back({Vec3(0.0, 0.0, zc), std::hypot(w, hz)});
   for (int i = 1; i < p.n_r; ++i) {
@@ -295,20 +298,22 @@ std::vector<Sphere> cover_cylinder(double r, double length, double e) {
     }
   }
   AGP_DEMAND(best.count <= kMaxCoverSpheres,
-             "sphere cover: cylinder radius " << r << " length " << length << " needs more than "
-                                              << kMaxCoverSpheres << " spheres at max_sphere_excess "
-                                              << e << " m; raise max_sphere_excess");
+             "sphere cover: cylinder radius "
+                 << r << " length " << length << " needs more than " << kMaxCoverSpheres
+                 << " spheres at max_sphere_excess " << e << " m; raise max_sphere_excess");
   std::vector<Sphere> out;
   out.reserve(static_cast<std::size_t>(best.count));
   if (best.n_mid == 0) {
-    for (int j = 0; j < best.n_end; ++j) emit_slab(g, best.ends, -h + best.hz_end * (2 * j + 1), best.hz_end, out);
+    for (int j = 0; j < best.n_end; ++j)
+      emit_slab(g, best.ends, -h + best.hz_end * (2 * j + 1), best.hz_end, out);
   } else {
     const double T = 2.0 * best.n_end * best.hz_end;
     for (int j = 0; j < best.n_end; ++j) {
       emit_slab(g, best.ends, -h + best.hz_end * (2 * j + 1), best.hz_end, out);
       emit_slab(g, best.ends, h - best.hz_end * (2 * j + 1), best.hz_end, out);
     }
-    for (int j = 0; j < best.n_mid; ++j) emit_slab(g, best.mid, -h + T + best.hz_mid * (2 * j + 1), best.hz_mid, out);
+    for (int j = 0; j < best.n_mid; ++j)
+      emit_slab(g, best.mid, -h + T + best.hz_mid * (2 * j + 1), best.hz_mid, out);
   }
   return out;
 }
@@ -326,12 +331,13 @@ std::vector<Sphere> cover_capsule(double r, double length, double e) {
   // Balls on the axis cover slabs of half-height hz: radius sqrt(r^2 + hz^2) <= r + e.
   const double hz_max = std::sqrt((r + e) * (r + e) - r * r);
   const int n_z = std::max(1, static_cast<int>(std::ceil(h / hz_max)));
-  AGP_DEMAND(n_z + 2 <= kMaxCoverSpheres, "sphere cover: capsule radius "
-                                              << r << " length " << length << " needs more than "
-                                              << kMaxCoverSpheres << " spheres at max_sphere_excess "
-                                              << e << " m; raise max_sphere_excess");
+  AGP_DEMAND(n_z + 2 <= kMaxCoverSpheres,
+             "sphere cover: capsule radius " << r << " length " << length << " needs more than "
+                                             << kMaxCoverSpheres << " spheres at max_sphere_excess "
+                                             << e << " m; raise max_sphere_excess");
   const double hz = h / n_z;
-  for (int j = 0; j < n_z; ++j) out.push_back({Vec3(0.0, 0.0, -h + hz * (2 * j + 1)), std::hypot(r, hz)});
+  for (int j = 0; j < n_z; ++j)
+    out.push_back({Vec3(0.0, 0.0, -h + hz * (2 * j + 1)), std::hypot(r, hz)});
   return out;
 }
 

@@ -44,8 +44,7 @@ void ObstacleFrameSettings::validate() const {
   AGP_DEMAND(std::isfinite(range) && range > 0.0,
              "ObstacleFrameSettings.range must be positive and finite, got " << range);
   AGP_DEMAND(max_per_frame >= 0,
-             "ObstacleFrameSettings.max_per_frame must be >= 0 (0: no cap), got "
-                 << max_per_frame);
+             "ObstacleFrameSettings.max_per_frame must be >= 0 (0: no cap), got " << max_per_frame);
   AGP_DEMAND(frame == ObstacleFrame::kToolPosition || frame == ObstacleFrame::kToolPose,
              "ObstacleFrameSettings.frame has an unknown value "
                  << static_cast<int>(static_cast<std::uint8_t>(frame)));

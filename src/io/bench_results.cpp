@@ -50,11 +50,20 @@ std::string xml(const std::string& s) {
   std::string o;
   for (char c : s) {
     switch (c) {
-      case '<': o += "&lt;"; break;
-      case '>': o += "&gt;"; break;
-      case '&': o += "&amp;"; break;
-      case '"': o += "&quot;"; break;
-      default: o += c;
+      case '<':
+        o += "&lt;";
+        break;
+      case '>':
+        o += "&gt;";
+        break;
+      case '&':
+        o += "&amp;";
+        break;
+      case '"':
+        o += "&quot;";
+        break;
+      default:
+        o += c;
     }
   }
   return o;
@@ -82,8 +91,8 @@ void write_svg(const BenchRun& run, const std::vector<PlannerSummary>& sums,
     return T + ph * (1.0 - (lt - lmin) / (lmax - lmin));
   };
   auto y_db = [&](double e) { return T + ph * (1.0 - e / static_cast<double>(dbmax)); };
-  static const char* colors[] = {"#d62728", "#1f77b4", "#2ca02c", "#9467bd", "#ff7f0e",
-                                 "#8c564b", "#e377c2", "#7f7f7f"};
+  static const char* colors[] = {"#d62728", "#1f77b4", "#2ca02c", "#9467bd",
+                                 "#ff7f0e", "#8c564b", "#e377c2", "#7f7f7f"};
   auto f = open_out(p);
   f << std::fixed << std::setprecision(2);
   f << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << W << "\" height=\"" << H
@@ -100,22 +109,27 @@ void write_svg(const BenchRun& run, const std::vector<PlannerSummary>& sums,
       << "\" stroke=\"#ddd\"/>\n";
     std::ostringstream lab;
     const double v = std::pow(10.0, d);
-    if (v >= 1) lab << v << " s"; else if (v >= 1e-3) lab << v * 1e3 << " ms"; else lab << v * 1e6 << " us";
+    if (v >= 1)
+      lab << v << " s";
+    else if (v >= 1e-3)
+      lab << v * 1e3 << " ms";
+    else
+      lab << v * 1e6 << " us";
     f << "<text x=\"" << L - 5 << "\" y=\"" << y + 4 << "\" text-anchor=\"end\">" << lab.str()
       << "</text>\n";
   }
-  f << "<text x=\"" << L + pw / 2 << "\" y=\"" << H - 10 << "\" text-anchor=\"middle\">task</text>\n";
+  f << "<text x=\"" << L + pw / 2 << "\" y=\"" << H - 10
+    << "\" text-anchor=\"middle\">task</text>\n";
   for (int k = 0; k <= 4; ++k) {
     const double task = (n - 1) * k / 4.0;
-    f << "<text x=\"" << x_of(task) << "\" y=\"" << T + ph + 16
-      << "\" text-anchor=\"middle\">" << static_cast<int>(std::lround(task)) << "</text>\n";
+    f << "<text x=\"" << x_of(task) << "\" y=\"" << T + ph + 16 << "\" text-anchor=\"middle\">"
+      << static_cast<int>(std::lround(task)) << "</text>\n";
     const double e = static_cast<double>(dbmax) * k / 4.0;
     f << "<text x=\"" << L + pw + 5 << "\" y=\"" << y_db(e) + 4 << "\">"
       << static_cast<long long>(std::lround(e)) << "</text>\n";
   }
-  f << "<text x=\"" << W - 12 << "\" y=\"" << T + ph / 2
-    << "\" transform=\"rotate(90 " << W - 12 << " " << T + ph / 2
-    << ")\" text-anchor=\"middle\">database entries</text>\n";
+  f << "<text x=\"" << W - 12 << "\" y=\"" << T + ph / 2 << "\" transform=\"rotate(90 " << W - 12
+    << " " << T + ph / 2 << ")\" text-anchor=\"middle\">database entries</text>\n";
   bool any_db = false;
   for (std::size_t i = 0; i < run.planners.size(); ++i) {
     const auto recs = records_of(run, run.planners[i]);
@@ -129,13 +143,15 @@ void write_svg(const BenchRun& run, const std::vector<PlannerSummary>& sums,
       any_db = true;
       f << "<polyline fill=\"none\" stroke=\"" << c
         << "\" stroke-dasharray=\"5,3\" stroke-width=\"1.5\" points=\"";
-      for (const auto* r : recs) f << x_of(r->task) << "," << y_db(static_cast<double>(r->db_entries)) << " ";
+      for (const auto* r : recs)
+        f << x_of(r->task) << "," << y_db(static_cast<double>(r->db_entries)) << " ";
       f << "\"/>\n";
     }
     const auto& s = sums[i];
-    f << "<rect x=\"" << L + 10 << "\" y=\"" << T + 8 + 16 * i << "\" width=\"12\" height=\"3\" fill=\""
-      << c << "\"/><text x=\"" << L + 28 << "\" y=\"" << T + 13 + 16 * i << "\">" << xml(s.planner)
-      << ": total " << s.total_time_s << " s, " << s.solved << "/" << s.tasks << " solved</text>\n";
+    f << "<rect x=\"" << L + 10 << "\" y=\"" << T + 8 + 16 * i
+      << "\" width=\"12\" height=\"3\" fill=\"" << c << "\"/><text x=\"" << L + 28 << "\" y=\""
+      << T + 13 + 16 * i << "\">" << xml(s.planner) << ": total " << s.total_time_s << " s, "
+      << s.solved << "/" << s.tasks << " solved</text>\n";
   }
   if (any_db)
     f << "<text x=\"" << L + pw - 10 << "\" y=\"" << T + 14

@@ -41,7 +41,7 @@ void Clip::validate() const {
   AGP_DEMAND(std::isfinite(fps) && fps > 0.0, name() << ": fps must be positive, got " << fps);
   AGP_DEMAND(time.size() == p_WE.size() && q_WE.size() == p_WE.size(),
              name() << ": " << time.size() << " times, " << p_WE.size() << " positions and "
-                  << q_WE.size() << " orientations");
+                    << q_WE.size() << " orientations");
   for (std::size_t k = 0; k < p_WE.size(); ++k) {
     AGP_DEMAND(std::isfinite(time[k]) && p_WE[k].allFinite() && q_WE[k].coeffs().allFinite(),
                name() << ": frame " << k << " is not finite");

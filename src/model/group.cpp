@@ -158,9 +158,9 @@ void set_fixed_posture(const Model& model, Group& group,
                  "group '" << group.name << "': ball joint '" << name << "' quaternion is zero");
       q.normalize();
       AGP_DEMAND(ball_within_limits(j.ball, q, 1e-9),
-                 "group '" << group.name << "': ball joint '" << name << "' rotation (w x y z = "
-                           << q.w() << " " << q.x() << " " << q.y() << " " << q.z()
-                           << ") is outside its swing-twist limits");
+                 "group '" << group.name << "': ball joint '" << name
+                           << "' rotation (w x y z = " << q.w() << " " << q.x() << " " << q.y()
+                           << " " << q.z() << ") is outside its swing-twist limits");
       for (int c = 0; c < 4; ++c) group.fixed_posture[j.q_index + c] = q.coeffs()[(c + 3) % 4];
     }
   }

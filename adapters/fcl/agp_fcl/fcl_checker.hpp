@@ -26,7 +26,8 @@ class CollisionChecker;
 class FclChecker {
  public:
   // `checked_pairs`: link pairs (link indices, at least one moving) tested for self-collision.
-  FclChecker(const Model& model, const Group& group, std::vector<std::pair<int, int>> checked_pairs);
+  FclChecker(const Model& model, const Group& group,
+             std::vector<std::pair<int, int>> checked_pairs);
   // Same model, group, pairs and (at construction) environment and attached object as `checker`.
   explicit FclChecker(const CollisionChecker& checker);
   ~FclChecker();

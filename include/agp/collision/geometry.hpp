@@ -30,8 +30,7 @@ Vec3 support_local(const Geometry& g, const Vec3& d_G);
 // primitives' cores, spheres and capsules as a point and a segment with a radius, so their
 // distances are exact). 0 when they intersect. Accurate to about 1e-9 m for boxes, spheres and
 // capsules; curved cylinders converge to 1e-9 relative within the iteration budget.
-double primitive_distance(const Geometry& a, const Iso3& X_FA, const Geometry& b,
-                          const Iso3& X_FB);
+double primitive_distance(const Geometry& a, const Iso3& X_FA, const Geometry& b, const Iso3& X_FB);
 
 // primitive_distance(...) <= tolerance.
 bool primitives_intersect(const Geometry& a, const Iso3& X_FA, const Geometry& b, const Iso3& X_FB,
