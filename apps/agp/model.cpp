@@ -37,22 +37,6 @@ struct ModelOptions {
   bool json = false;
 };
 
-const char* type_name(JointType t) {
-  switch (t) {
-    case JointType::kFixed:
-      return "fixed";
-    case JointType::kRevolute:
-      return "revolute";
-    case JointType::kContinuous:
-      return "continuous";
-    case JointType::kPrismatic:
-      return "prismatic";
-    case JointType::kBall:
-      return "ball";
-  }
-  return "?";
-}
-
 const char* geometry_name(GeometryType t) {
   switch (t) {
     case GeometryType::kBox:
@@ -79,7 +63,7 @@ nlohmann::json vec(const Vec3& v) {
 nlohmann::json joint_json(const Joint& j, const Model& m) {
   nlohmann::json o;
   o["name"] = j.name;
-  o["type"] = type_name(j.type);
+  o["type"] = to_string(j.type);
   o["parent"] = m.link(j.parent_link).name;
   o["child"] = m.link(j.child_link).name;
   o["origin_xyz"] = vec(j.X_PJ.translation());
@@ -232,7 +216,7 @@ int run_model(const ModelOptions& o) {
   for (int k = 1; k < m.num_links(); ++k) {
     const Joint& j = m.joint(k);
     std::cout << "    " << std::left << std::setw(static_cast<int>(width)) << j.name << "  "
-              << std::setw(10) << type_name(j.type) << " " << m.link(j.parent_link).name << " -> "
+              << std::setw(10) << to_string(j.type) << " " << m.link(j.parent_link).name << " -> "
               << m.link(k).name;
     const std::string lim = limits_text(j);
     if (!lim.empty()) std::cout << "  " << lim;
@@ -253,7 +237,7 @@ int run_model(const ModelOptions& o) {
               << " joints, nq = " << group->nq << ", nv = " << group->nv << ", "
               << moving_links(m, *group).size() << " moving links\n";
     for (const int k : group->joints)
-      std::cout << "    " << m.joint(k).name << " (" << type_name(m.joint(k).type) << ")\n";
+      std::cout << "    " << m.joint(k).name << " (" << to_string(m.joint(k).type) << ")\n";
     if (group->end_effector.link >= 0) {
       const Vec3 p = X_WT.translation();
       std::cout << "  end effector '" << m.link(group->end_effector.link).name << "' at (" << p.x()

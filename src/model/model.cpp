@@ -10,22 +10,6 @@ namespace agp {
 
 namespace {
 
-const char* type_name(JointType t) {
-  switch (t) {
-    case JointType::kFixed:
-      return "fixed";
-    case JointType::kRevolute:
-      return "revolute";
-    case JointType::kContinuous:
-      return "continuous";
-    case JointType::kPrismatic:
-      return "prismatic";
-    case JointType::kBall:
-      return "ball";
-  }
-  return "?";
-}
-
 bool finite_pose(const Iso3& X) {
   return X.matrix().allFinite();
 }
@@ -78,6 +62,22 @@ void check_ball_limits(const BallLimits& b, const std::string& joint_name) {
 }
 
 }  // namespace
+
+const char* to_string(JointType t) {
+  switch (t) {
+    case JointType::kFixed:
+      return "fixed";
+    case JointType::kRevolute:
+      return "revolute";
+    case JointType::kContinuous:
+      return "continuous";
+    case JointType::kPrismatic:
+      return "prismatic";
+    case JointType::kBall:
+      return "ball";
+  }
+  return "?";
+}
 
 std::optional<int> Model::find_link(const std::string& name) const {
   return lookup(link_index_, name);
@@ -179,7 +179,7 @@ int Model::Builder::add_link(const std::string& link_name, int parent_link, Join
         joint.upper = std::numeric_limits<double>::infinity();
       } else {
         AGP_DEMAND(std::isfinite(joint.lower) && std::isfinite(joint.upper),
-                   "joint '" << jn << "': " << type_name(joint.type)
+                   "joint '" << jn << "': " << to_string(joint.type)
                              << " joint limits must be finite, got [" << joint.lower << ", "
                              << joint.upper << "]");
         AGP_DEMAND(joint.lower <= joint.upper, "joint '" << jn << "': lower limit " << joint.lower

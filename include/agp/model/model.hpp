@@ -22,6 +22,8 @@
 namespace agp {
 
 enum class JointType : std::uint8_t { kFixed, kRevolute, kContinuous, kPrismatic, kBall };
+// "fixed", "revolute", "continuous", "prismatic", "ball" (URDF's names; messages, JSON).
+const char* to_string(JointType type);
 
 // Swing-twist limits of a ball joint. A rotation R is split as R = R_swing * R_twist, R_twist a
 // rotation by angle `twist` about twist_axis, R_swing a rotation about an axis orthogonal to it,
