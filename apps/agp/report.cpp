@@ -216,10 +216,18 @@ int run_report(const ReportOptions& o) {
   std::vector<json> runs;
   for (const std::string& d : o.dirs) runs.push_back(load_summary(d));
   std::ostringstream os;
-  if (o.thesis) {
-    os << thesis_table(runs) << "\n";
-  } else {
-    for (const json& r : runs) os << full_table(r) << "\n";
+  try {
+    if (o.thesis) {
+      os << thesis_table(runs) << "\n";
+    } else {
+      for (const json& r : runs) os << full_table(r) << "\n";
+    }
+  } catch (const json::exception& e) {
+    // A summary.json with a missing or mistyped planner field (not written by this agp).
+    std::ostringstream dirs;
+    for (const std::string& d : o.dirs) dirs << " " << d;
+    AGP_THROW("report: a summary.json in" << dirs.str() << " lacks a field or has one of the "
+                                          << "wrong type: " << e.what());
   }
   os << provenance(runs);
   if (o.out.empty()) {
