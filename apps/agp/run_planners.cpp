@@ -113,6 +113,11 @@ void apply_agp_setting(const std::string& kv, AgpSettings& s, TaskDatabaseOption
     d.frames.max_per_frame = static_cast<int>(v);
     return;
   }
+  if (key == "connect_when_uniform") {
+    AGP_DEMAND(v == 0.0 || v == 1.0, "--agp " << key << " must be 0 or 1, got " << text);
+    s.planning.connect_when_uniform = v == 1.0;
+    return;
+  }
   for (const AgpSettingKey& k : kAgpSettingKeys) {
     if (key == k.name) {
       *k.field(s, d) = v;
@@ -281,6 +286,9 @@ std::vector<std::pair<std::string, std::string>> agp_setting_keys() {
   std::vector<std::pair<std::string, std::string>> out;
   for (const AgpSettingKey& k : kAgpSettingKeys) out.emplace_back(k.name, k.help);
   out.emplace_back("max_per_frame", "at most this many relevant obstacles per frame (0: all)");
+  out.emplace_back(
+      "connect_when_uniform",
+      "1: uniform-phase iterations CONNECT the other tree (RRT-Connect), 0: extend only");
   return out;
 }
 

@@ -156,6 +156,52 @@ TEST(GuidedPlanning, BlockedAttractorsFallBackToWiderSampling) {
   EXPECT_TRUE(is_path_valid(w.space, oracle, r.path, 0.001));
 }
 
+// Thin walls that the coarse edge check can step over, and attractors from a path found
+// without fine re-validation (so they lead across the walls): the fine re-validation rejects
+// candidates and prunes tree branches. A pruned branch must stay pruned: no node may be grown
+// from a node the rejection removed (it would bring the same invalid edge back on every
+// candidate, which once made a guided query spin until its time limit). Every query is solved
+// within its budget and its path is valid for an exact oracle.
+TEST(GuidedPlanning, PrunedBranchesAreNeverGrownAgain) {
+  const double resolution = 0.05;
+  BoxSpace space(2, 0.0, 1.0);
+  const std::vector<test::Box> walls = test::thin_walls_2d();
+  const std::vector<double> start{0.1, 0.1}, goal{0.9, 0.1};
+  std::uint64_t fine_failures = 0, pruned = 0;
+  for (std::uint64_t seed = 0; seed < 30; ++seed) {
+    BoxChecker coarse(2, walls, resolution);
+    GuidedPlanningSettings s = settings_for(seed, 20000);
+    s.planner.range = 0.2;
+    s.planner.validation.resolution_divisor = 1.0;  // no fine re-validation: may cross walls
+    const PlannerResult example = rrt_connect(space, coarse, start, goal, s.planner);
+    ASSERT_TRUE(example.solved()) << "seed " << seed;
+    const Path attractors = interior(example.raw_path);
+    if (attractors.empty()) continue;
+
+    BoxChecker checker(2, walls, resolution);
+    s.planner.validation.resolution_divisor = 4.0;
+    s.planner.seed = seed + 100;
+    DefaultWorkspace<BoxSpace> ws;
+    const PlannerResult r = guided_plan(space, checker, start, goal, attractors, s, ws);
+    ASSERT_TRUE(r.solved()) << "seed " << seed << ": " << to_string(r.status) << ", "
+                            << r.stats.fine_validation_failures << " fine failures";
+    fine_failures += r.stats.fine_validation_failures;
+    pruned += r.stats.pruned_nodes;
+    for (const Tree& tree : ws.trees) {
+      for (std::size_t i = 1; i < tree.size(); ++i) {
+        const auto node = static_cast<NodeIndex>(i);
+        if (tree.alive(node)) {
+          EXPECT_TRUE(tree.alive(tree.parent(node)))
+              << "seed " << seed << ": node " << i << " alive under pruned " << tree.parent(node);
+        }
+      }
+    }
+    EXPECT_FALSE(test::path_hits_boxes(r.path, walls, resolution / 8.0)) << "seed " << seed;
+  }
+  EXPECT_GT(fine_failures, 0u);  // the situation under test happened
+  EXPECT_GT(pruned, 0u);
+}
+
 TEST(GuidedPlanning, InterpolationTestSolvesAVisibleGoalAtTheFirstIteration) {
   BoxSpace space(3, -1.0, 1.0);
   BoxChecker checker(3, {}, 0.05);

@@ -205,9 +205,7 @@ TEST(RrtConnect, FreeSpaceIsSolvedInOneIteration) {
 std::uint64_t thin_wall_violations(double divisor, std::uint64_t* fine_failures) {
   const double resolution = 0.05;
   BoxSpace space(2, 0.0, 1.0);
-  std::vector<test::Box> walls;
-  for (double x : {0.3, 0.5, 0.7}) walls.push_back(test::Box{{x, 0.0}, {x + 0.025, 0.8}});
-  walls.push_back(test::Box{{0.4, 0.9}, {0.425, 1.0}});
+  const std::vector<test::Box> walls = test::thin_walls_2d();
   const std::vector<double> start{0.1, 0.1}, goal{0.9, 0.1};
   const double erosion = resolution / 4.0 / 2.0;
   std::uint64_t violations = 0;

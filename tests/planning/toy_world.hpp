@@ -173,6 +173,16 @@ inline bool path_hits_boxes(const Path& path, const std::vector<Box>& boxes, dou
   return false;
 }
 
+// The unit square crossed by three walls 0.025 thick (half a 0.05 edge resolution, so that a
+// coarse edge check can step over them) with a fourth above the gap between the first two:
+// start (0.1, 0.1) and goal (0.9, 0.1) are joined only by a path that winds over the walls.
+inline std::vector<Box> thin_walls_2d() {
+  std::vector<Box> walls;
+  for (double x : {0.3, 0.5, 0.7}) walls.push_back(Box{{x, 0.0}, {x + 0.025, 0.8}});
+  walls.push_back(Box{{0.4, 0.9}, {0.425, 1.0}});
+  return walls;
+}
+
 inline std::vector<double> config(int nq, double first, double rest) {
   std::vector<double> q;
   q.reserve(static_cast<std::size_t>(nq));

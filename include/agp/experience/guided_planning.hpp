@@ -174,6 +174,33 @@ PlannerResult guided_plan(const S& space, C& checker, ConfigView start, ConfigVi
   const ConfigSpan q_new(ws.q_new);
   NodeIndex failed_pair[2] = {kNoParent, kNoParent};  // last pair (start tree, goal tree) failed
 
+  // Lines 16-19: INCREASE(radius); uniform past threshold1.
+  auto increase_radius = [&](internal::TreeGuide& tg) {
+    if (!tg.active() || tg.radius == kInf) return;
+    ++stats.radius_increases;
+    if (tg.radius == 0.0) {
+      tg.radius = settings.radius_first;
+    } else if (settings.radius_growth == RadiusGrowth::kMultiplicative) {
+      tg.radius *= settings.radius_factor;
+    } else {
+      tg.radius += settings.radius_increment;
+    }
+    if (tg.radius > settings.threshold1) tg.radius = kInf;
+  };
+  // A candidate path failed the fine re-validation and lost a tree branch. The expansion that
+  // grew that branch failed after all (its edge passed the coarse check only), so the tree's
+  // radius grows as for a trapped expansion; otherwise a sampler aiming at the same attractor
+  // regrows the same invalid edge forever. A pruned subtree may also have held the node
+  // closest to an attractor (line 21).
+  auto after_rejection = [&](const std::size_t(&alive_before)[2]) {
+    for (int t = 0; t < 2; ++t) {
+      if (ws.trees[t].num_alive() < alive_before[t]) increase_radius(guide[t]);
+      if (guide[t].active())
+        guide[t].best_sq =
+            ws.nearest[t].nearest(ws.trees[t], guide[t].attractor()).distance_squared;
+    }
+  };
+
   int t1 = 0;  // the tree of this iteration (line 26 swaps it)
   std::uint64_t iteration = 0;
   // Line 7.
@@ -203,20 +230,20 @@ PlannerResult guided_plan(const S& space, C& checker, ConfigView start, ConfigVi
       if (checker.is_motion_valid(q0, q1)) {
         const bool same = space.distance(q0, q1) == 0.0;
         assemble_path(ws, n0, n1, same);
+        const std::size_t alive_before[2] = {ws.trees[0].num_alive(), ws.trees[1].num_alive()};
         if (validate_candidate(space, checker, ws, n0, n1, same, fine_resolution, stats)) {
           rec.end_search(ws, iteration + 1);
           return rec.solve(space, checker, ws.path, ps, fine_resolution);
         }
-        // A pruned subtree may have held the node closest to an attractor (line 21).
-        for (int t = 0; t < 2; ++t)
-          if (guide[t].active())
-            guide[t].best_sq =
-                ws.nearest[t].nearest(ws.trees[t], guide[t].attractor()).distance_squared;
+        after_rejection(alive_before);
       } else {
         failed_pair[0] = n0;
         failed_pair[1] = n1;
       }
     }
+    // A rejected candidate may have pruned c1 (it was on the failed path): a node grown from
+    // it would hang under a dead branch and bring the same invalid edge back every time.
+    if (!ws.trees[t1].alive(c1)) continue;
     // Line 14: c_exp <- NODEEXPANSION(c1, c_rand, e).
     const ExtendResult exp = extend(space, checker, ws.trees[t1], ws.nearest[t1], c1,
                                     ConfigView(c_rand), ps.range, q_new);
@@ -233,14 +260,12 @@ PlannerResult guided_plan(const S& space, C& checker, ConfigView start, ConfigVi
         const NodeIndex m0 = t1 == 0 ? exp.node : con.node;
         const NodeIndex m1 = t1 == 0 ? con.node : exp.node;
         assemble_path(ws, m0, m1, /*b_duplicates_a=*/true);
+        const std::size_t alive_before[2] = {ws.trees[0].num_alive(), ws.trees[1].num_alive()};
         if (validate_candidate(space, checker, ws, m0, m1, true, fine_resolution, stats)) {
           rec.end_search(ws, iteration + 1);
           return rec.solve(space, checker, ws.path, ps, fine_resolution);
         }
-        for (int t = 0; t < 2; ++t)
-          if (guide[t].active())
-            guide[t].best_sq =
-                ws.nearest[t].nearest(ws.trees[t], guide[t].attractor()).distance_squared;
+        after_rejection(alive_before);
       } else if (ws.trees[t2].size() > before && guide[t2].active()) {
         // The connect grew T2: its new nodes may be closer to T2's attractor (line 21).
         guide[t2].best_sq =
@@ -248,18 +273,7 @@ PlannerResult guided_plan(const S& space, C& checker, ConfigView start, ConfigVi
       }
     }
     if (exp.status == ExtendStatus::kTrapped) {
-      // Lines 15-20: INCREASE(radius1); uniform past threshold1.
-      if (g.active() && g.radius != kInf) {
-        ++stats.radius_increases;
-        if (g.radius == 0.0) {
-          g.radius = settings.radius_first;
-        } else if (settings.radius_growth == RadiusGrowth::kMultiplicative) {
-          g.radius *= settings.radius_factor;
-        } else {
-          g.radius += settings.radius_increment;
-        }
-        if (g.radius > settings.threshold1) g.radius = kInf;
-      }
+      increase_radius(g);  // lines 15-20
     } else if (g.active() && exp.node != c1) {
       // Line 21 (incremental): only the new node can be closer to a1 than before.
       const double d_sq = metric.distance_squared(ws.trees[t1].config(exp.node).data(),

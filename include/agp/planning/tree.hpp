@@ -49,6 +49,8 @@ class Tree {
     AGP_DEBUG_ASSERT(q.size() == nq_,
                      "configuration of " << q.size() << " values, tree has " << nq_);
     AGP_DEBUG_ASSERT(parent == kNoParent || parent < parents_.size(), "bad parent " << parent);
+    AGP_DEBUG_ASSERT(parent == kNoParent || alive_[parent] != 0,
+                     "parent " << parent << " is pruned");
     const auto index = static_cast<NodeIndex>(parents_.size());
     configs_.insert(configs_.end(), q.begin(), q.end());
     parents_.push_back(parent);
