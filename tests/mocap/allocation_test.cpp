@@ -16,16 +16,35 @@ namespace {
 std::atomic<long> g_allocations{0};
 }  // namespace
 
+// These are the replacements of the global operators, so free() does match their allocations;
+// GCC 12 under -fsanitize=address cannot see that and warns (-Wmismatched-new-delete).
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
+#endif
 void* operator new(std::size_t n) {
   g_allocations.fetch_add(1, std::memory_order_relaxed);
   if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
   throw std::bad_alloc();
 }
-void* operator new[](std::size_t n) { return operator new(n); }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+void* operator new[](std::size_t n) {
+  return operator new(n);
+}
+void operator delete(void* p) noexcept {
+  std::free(p);
+}
+void operator delete[](void* p) noexcept {
+  std::free(p);
+}
+void operator delete(void* p, std::size_t) noexcept {
+  std::free(p);
+}
+void operator delete[](void* p, std::size_t) noexcept {
+  std::free(p);
+}
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic pop
+#endif
 
 namespace agp {
 namespace {
@@ -34,7 +53,10 @@ TEST(SegmenterAllocation, NoneOnceWarm) {
   Rng rng(8);
   SyntheticMotion m(120.0);
   m.hold(0.5).translate(Vec3(0.3, 0, 0), 1.0).hold(0.3).rotate(Vec3(0, 0, 1), 1.5, 1.0);
-  m.hold(0.3).wander(2.0, 0.25, 1.0, rng).hold(0.3).turn(Vec3(0.7, 0.1, 1.0), Vec3::UnitZ(), 1.5, 1.5);
+  m.hold(0.3)
+      .wander(2.0, 0.25, 1.0, rng)
+      .hold(0.3)
+      .turn(Vec3(0.7, 0.1, 1.0), Vec3::UnitZ(), 1.5, 1.5);
   m.hold(0.5);
   const Clip a = m.observed(TrackerNoise{}, rng);
   const Clip b = m.observed(TrackerNoise{}, rng);  // same length, other noise
