@@ -113,6 +113,12 @@ void apply_agp_setting(const std::string& kv, AgpSettings& s, TaskDatabaseOption
     d.frames.max_per_frame = static_cast<int>(v);
     return;
   }
+  if (key == "min_search_iterations") {
+    AGP_DEMAND(v >= 0 && v == std::floor(v) && v < 1e15,
+               "--agp min_search_iterations must be a whole number >= 0, got " << text);
+    s.conciseness.min_search_iterations = static_cast<std::uint64_t>(v);
+    return;
+  }
   if (key == "connect_when_uniform") {
     AGP_DEMAND(v == 0.0 || v == 1.0, "--agp " << key << " must be 0 or 1, got " << text);
     s.planning.connect_when_uniform = v == 1.0;

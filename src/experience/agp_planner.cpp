@@ -29,6 +29,8 @@ std::string_view to_string(InsertDecision d) {
       return "skipped_similar";
     case InsertDecision::kSkippedTrivial:
       return "skipped_trivial";
+    case InsertDecision::kSkippedEasy:
+      return "skipped_easy";
     case InsertDecision::kSkippedFull:
       return "skipped_full";
     case InsertDecision::kSkippedReadOnly:
@@ -39,9 +41,9 @@ std::string_view to_string(InsertDecision d) {
   return "unknown";
 }
 
-InsertDecision insertion_decision(bool solved, bool has_attractors, const ExampleMatch& example,
-                                  std::size_t db_size, bool db_writable,
-                                  const TaskComparisonSettings& comparison,
+InsertDecision insertion_decision(bool solved, std::uint64_t search_iterations, bool has_attractors,
+                                  const ExampleMatch& example, std::size_t db_size,
+                                  bool db_writable, const TaskComparisonSettings& comparison,
                                   const ConcisenessSettings& conciseness) {
   if (!solved) return InsertDecision::kSkippedUnsolved;
   if (example.found()) {
@@ -50,6 +52,7 @@ InsertDecision insertion_decision(bool solved, bool has_attractors, const Exampl
     const double limit = conciseness.guided_insert_fraction * comparison.max_distance;
     if (!(example.distance.total > limit)) return InsertDecision::kSkippedSimilar;
   }
+  if (search_iterations < conciseness.min_search_iterations) return InsertDecision::kSkippedEasy;
   if (!has_attractors) return InsertDecision::kSkippedTrivial;
   if (conciseness.max_entries > 0 && db_size >= conciseness.max_entries)
     return InsertDecision::kSkippedFull;

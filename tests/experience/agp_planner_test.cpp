@@ -143,6 +143,9 @@ class AgpPlannerTest : public ::testing::Test {
     s.planning.planner.time_limit_s = 0.0;  // iteration budget only
     s.planning.planner.max_iterations = 20000;
     s.scenario = "toy";
+    // The toy arm's tasks take a few iterations each; these tests are about the database and
+    // the rule's other clauses (the effort clause: EasyTasksAreNotStored).
+    s.conciseness.min_search_iterations = 0;
     return s;
   }
 
@@ -168,18 +171,25 @@ TEST_F(AgpPlannerTest, SequenceReusesExamplesAndTheDatabaseStaysConcise) {
       EXPECT_EQ(r.inserted_id, 1);
     }
     (r.guided() ? guided : scratch)++;
-    // The rule, checked against the result.
+    // The rule, checked against the result. Extraction runs only for a task the rule would
+    // store, so a task without attractors is exactly one decided kSkippedTrivial.
+    const bool has_attractors = r.decision != InsertDecision::kSkippedTrivial;
     EXPECT_EQ(r.decision,
-              insertion_decision(true, !r.extraction.indices.empty(), r.example,
+              insertion_decision(true, r.plan.stats.iterations, has_attractors, r.example,
                                  r.db_entries - (r.inserted() ? 1 : 0), true,
                                  agp.settings().comparison, agp.settings().conciseness));
+    if (r.inserted()) {
+      EXPECT_FALSE(r.extraction.indices.empty()) << "task " << i;
+    }
     // The extraction ran on the raw path and its chain is collision-free (validation step).
-    const Path& raw = r.plan.raw_path;
-    std::vector<std::size_t> chain = {0};
-    chain.insert(chain.end(), r.extraction.indices.begin(), r.extraction.indices.end());
-    chain.push_back(raw.size() - 1);
-    for (std::size_t k = 0; k + 1 < chain.size(); ++k)
-      EXPECT_TRUE(checker.is_motion_valid(raw[chain[k]], raw[chain[k + 1]])) << "task " << i;
+    if (r.inserted()) {
+      const Path& raw = r.plan.raw_path;
+      std::vector<std::size_t> chain = {0};
+      chain.insert(chain.end(), r.extraction.indices.begin(), r.extraction.indices.end());
+      chain.push_back(raw.size() - 1);
+      for (std::size_t k = 0; k + 1 < chain.size(); ++k)
+        EXPECT_TRUE(checker.is_motion_valid(raw[chain[k]], raw[chain[k + 1]])) << "task " << i;
+    }
     growth.push_back(r.db_entries);
   }
   // Examples were reused, and the database grew far slower than the number of tasks.
@@ -201,6 +211,38 @@ TEST_F(AgpPlannerTest, SequenceReusesExamplesAndTheDatabaseStaysConcise) {
     with_obstacles += !(rec.obstacles.init.empty() && rec.obstacles.goal.empty());
   }
   EXPECT_GT(with_obstacles, 0u);
+}
+
+// With the default effort clause, a task solved in fewer than 20 search iterations is neither
+// extracted nor stored, and the database holds only tasks whose search was longer.
+TEST_F(AgpPlannerTest, EasyTasksAreNotStored) {
+  TaskDatabase db(":memory:", space, signature);
+  AgpSettings s = settings();
+  s.conciseness.min_search_iterations = ConcisenessSettings{}.min_search_iterations;
+  ASSERT_EQ(s.conciseness.min_search_iterations, 20u);
+  AgpPlanner agp(model, group, db, s);
+  ArmSphereChecker checker(model, group);
+  int easy = 0, stored = 0;
+  for (int i = 0; i < 40; ++i) {
+    const ToyTask t = make_task(i);
+    checker.set_environment(t.env);
+    const std::size_t before = db.size();
+    const AgpResult r = agp.plan(checker, t.env, view(t.start), view(t.goal), 100 + i);
+    ASSERT_TRUE(r.solved()) << "task " << i;
+    if (r.decision == InsertDecision::kSkippedEasy) {
+      ++easy;
+      EXPECT_LT(r.plan.stats.iterations, 20u) << "task " << i;
+      EXPECT_TRUE(r.extraction.indices.empty()) << "task " << i;
+      EXPECT_EQ(r.extract_time_s, 0.0) << "task " << i;
+      EXPECT_EQ(db.size(), before) << "task " << i;
+    }
+    if (r.inserted()) {
+      ++stored;
+      EXPECT_GE(r.plan.stats.iterations, 20u) << "task " << i;
+    }
+  }
+  EXPECT_GT(easy, 0);
+  EXPECT_GT(stored, 0);
 }
 
 TEST_F(AgpPlannerTest, ReplayingAStoredTaskPicksItAndStoresNothing) {
@@ -342,27 +384,43 @@ TEST(InsertionDecision, TheConcisenessRule) {
   near.distance.total = 0.9;
   ExampleMatch far = near;
   far.distance.total = 1.1;
-  EXPECT_EQ(insertion_decision(false, true, none, 0, true, cmp, c),
+  EXPECT_EQ(insertion_decision(false, 100, true, none, 0, true, cmp, c),
             InsertDecision::kSkippedUnsolved);
   // A straight path leaves nothing to guide with: not stored, scratch or not.
-  EXPECT_EQ(insertion_decision(true, false, none, 0, true, cmp, c),
+  EXPECT_EQ(insertion_decision(true, 100, false, none, 0, true, cmp, c),
             InsertDecision::kSkippedTrivial);
-  EXPECT_EQ(insertion_decision(true, false, far, 5, true, cmp, c), InsertDecision::kSkippedTrivial);
-  EXPECT_EQ(insertion_decision(true, true, none, 0, true, cmp, c),
+  EXPECT_EQ(insertion_decision(true, 100, false, far, 5, true, cmp, c),
+            InsertDecision::kSkippedTrivial);
+  EXPECT_EQ(insertion_decision(true, 100, true, none, 0, true, cmp, c),
             InsertDecision::kInsertedScratch);
-  EXPECT_EQ(insertion_decision(true, true, near, 5, true, cmp, c), InsertDecision::kSkippedSimilar);
-  EXPECT_EQ(insertion_decision(true, true, far, 5, true, cmp, c), InsertDecision::kInsertedNovel);
-  EXPECT_EQ(insertion_decision(true, true, none, 5, false, cmp, c),
+  // A search shorter than min_search_iterations (20) leaves nothing worth reusing.
+  EXPECT_EQ(c.min_search_iterations, 20u);
+  EXPECT_EQ(insertion_decision(true, 19, true, none, 0, true, cmp, c),
+            InsertDecision::kSkippedEasy);
+  EXPECT_EQ(insertion_decision(true, 20, true, none, 0, true, cmp, c),
+            InsertDecision::kInsertedScratch);
+  EXPECT_EQ(insertion_decision(true, 19, true, far, 5, true, cmp, c), InsertDecision::kSkippedEasy);
+  EXPECT_EQ(insertion_decision(true, 19, true, near, 5, true, cmp, c),
+            InsertDecision::kSkippedSimilar);
+  EXPECT_EQ(insertion_decision(true, 100, true, near, 5, true, cmp, c),
+            InsertDecision::kSkippedSimilar);
+  EXPECT_EQ(insertion_decision(true, 100, true, far, 5, true, cmp, c),
+            InsertDecision::kInsertedNovel);
+  EXPECT_EQ(insertion_decision(true, 100, true, none, 5, false, cmp, c),
             InsertDecision::kSkippedReadOnly);
   c.max_entries = 5;
-  EXPECT_EQ(insertion_decision(true, true, none, 5, true, cmp, c), InsertDecision::kSkippedFull);
+  EXPECT_EQ(insertion_decision(true, 100, true, none, 5, true, cmp, c),
+            InsertDecision::kSkippedFull);
   c.max_entries = 0;
   c.guided_insert_fraction = 1.0;  // scratch tasks only
-  EXPECT_EQ(insertion_decision(true, true, far, 5, true, cmp, c), InsertDecision::kSkippedSimilar);
+  EXPECT_EQ(insertion_decision(true, 100, true, far, 5, true, cmp, c),
+            InsertDecision::kSkippedSimilar);
   cmp.max_distance = std::numeric_limits<double>::infinity();
   c.guided_insert_fraction = 0.5;
-  EXPECT_EQ(insertion_decision(true, true, far, 5, true, cmp, c), InsertDecision::kSkippedSimilar);
+  EXPECT_EQ(insertion_decision(true, 100, true, far, 5, true, cmp, c),
+            InsertDecision::kSkippedSimilar);
   EXPECT_EQ(to_string(InsertDecision::kInsertedNovel), "inserted_novel");
+  EXPECT_EQ(to_string(InsertDecision::kSkippedEasy), "skipped_easy");
 }
 
 }  // namespace

@@ -9,7 +9,8 @@
 //
 // Line 1 finds no example when the database is empty or the closest task is farther than
 // TaskComparisonSettings::max_distance; line 2 is then plain RRT-Connect (Algorithm 2, line 2).
-// Line 3 runs on the raw path (thesis 2.4). Line 4 follows the conciseness rule below.
+// Line 3 runs on the raw path (thesis 2.4), and only for a task that line 4 will store (its
+// only use). Line 4 follows the conciseness rule below.
 //
 // Conciseness rule (thesis 2.3.1: "to keep the database concise ... tasks that are generated
 // from scratch always have the priority to be stored"):
@@ -18,7 +19,11 @@
 //     a path LineTracking finds straight) is not stored: guided planning with no attractor is
 //     plain RRT-Connect, so the entry could never guide anything, and its SQLite insert would
 //     cost more than the query (unstructured scenes, where most tasks are this easy);
-//   * a task planned from scratch (no example close enough) is always stored: by construction
+//   * a task whose search took fewer than min_search_iterations iterations is not stored:
+//     guidance can save at most the search it replaces, and for such a task that search costs
+//     less than the insert and than the comparison the entry would add to every later pick
+//     (thesis_d: a third of the tasks need fewer than 20 iterations; unstructured: 90 %);
+//   * a task planned from scratch (no example close enough) is otherwise stored: by construction
 //     it is farther than max_distance from every stored task, so it covers new ground;
 //   * a guided task is stored only when its example was far, i.e. dist(T, T') >
 //     guided_insert_fraction * max_distance (default 0.5): the new task then lies in the outer
@@ -63,6 +68,10 @@ struct ConcisenessSettings {
   double guided_insert_fraction = 0.5;
   // Cap on the number of stored tasks (0: none). When full, nothing more is stored.
   std::size_t max_entries = 0;
+  // Tasks whose search (Algorithm 2's loop) ended in fewer iterations are not stored: reuse
+  // could save at most that search. 20 iterations of the thesis scenes cost about one
+  // SQLite insert (~0.1 ms on the benchmark machine); 0 stores every task.
+  std::uint64_t min_search_iterations = 20;
   void validate() const;
 };
 
@@ -82,6 +91,7 @@ enum class InsertDecision : std::uint8_t {
   kSkippedUnsolved,  // not solved: nothing to store
   kSkippedSimilar,   // guided, close to its example: not stored (conciseness)
   kSkippedTrivial,   // no attractor to store (the path is straight)
+  kSkippedEasy,      // solved in fewer than min_search_iterations: nothing worth reusing
   kSkippedFull,      // max_entries reached
   kSkippedReadOnly,  // the database is read-only
   kFailed,           // the database refused the write (db_error says why); nothing stored
@@ -93,7 +103,7 @@ struct AgpResult {
   ExampleMatch example;  // line 1; example.found() == false: planned from scratch
   std::int64_t example_id = 0;
   int example_attractors = 0;      // attractors handed to guided planning
-  AttractorExtraction extraction;  // line 3 (empty when not solved)
+  AttractorExtraction extraction;  // line 3 (empty unless the rule let the task be stored)
   InsertDecision decision = InsertDecision::kSkippedUnsolved;
   std::int64_t inserted_id = 0;
   std::string db_error;
@@ -108,11 +118,12 @@ struct AgpResult {
   }
 };
 
-// Line 4's rule, on its own (see the header comment).
-// `has_attractors`: the solution yielded at least one attractor (besides any endpoints).
-InsertDecision insertion_decision(bool solved, bool has_attractors, const ExampleMatch& example,
-                                  std::size_t db_size, bool db_writable,
-                                  const TaskComparisonSettings& comparison,
+// Line 4's rule, on its own (see the header comment). `search_iterations`: of the query's
+// search; `has_attractors`: the solution yielded at least one attractor (besides any
+// endpoints).
+InsertDecision insertion_decision(bool solved, std::uint64_t search_iterations, bool has_attractors,
+                                  const ExampleMatch& example, std::size_t db_size,
+                                  bool db_writable, const TaskComparisonSettings& comparison,
                                   const ConcisenessSettings& conciseness);
 
 class AgpPlanner {
@@ -184,20 +195,25 @@ AgpResult AgpPlanner::plan(C& checker, const Environment& environment, ConfigVie
   // Line 2: GUIDEDPLANNING (plain RRT-Connect when attractors_ is empty).
   result.plan = guided_plan(cs, checker, start, goal, attractors_, planning, workspace_);
 
-  // Line 3: ATTRACTOREXTRACTION on the raw path.
-  if (result.plan.solved()) {
+  // Line 3: ATTRACTOREXTRACTION on the raw path, for a task line 4 would store if it has
+  // attractors (the rule's other clauses do not depend on them).
+  const auto decide = [&](bool has_attractors) {
+    return insertion_decision(result.plan.solved(), result.plan.stats.iterations, has_attractors,
+                              result.example, database_.size(), database_.writable(),
+                              settings_.comparison, settings_.conciseness);
+  };
+  result.decision = decide(true);
+  if (result.inserted()) {
     const auto t0 = Clock::now();
     const std::vector<Vec3> p_WE = wrist_path(model_, group_, result.plan.raw_path, data_);
     result.extraction =
         extract_attractors(result.plan.raw_path, p_WE, checker, settings_.extraction);
     result.extract_time_s = seconds_since(t0);
+    const std::size_t endpoints = settings_.extraction.include_endpoints ? 2 : 0;
+    result.decision = decide(result.extraction.indices.size() > endpoints);
   }
 
   // Line 4: DBINSERTTASK under the conciseness rule.
-  const std::size_t endpoints = settings_.extraction.include_endpoints ? 2 : 0;
-  result.decision = insertion_decision(
-      result.plan.solved(), result.extraction.indices.size() > endpoints, result.example,
-      database_.size(), database_.writable(), settings_.comparison, settings_.conciseness);
   if (result.inserted()) {
     insert(result, make_record(start, goal, std::move(obstacles), result.plan.raw_path,
                                result.extraction, result.example));
