@@ -8,9 +8,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
-#include <memory>
 #include <sstream>
-#include <vector>
 
 #include "agp/collision/collision_checker.hpp"
 #include "agp/core/error.hpp"
@@ -88,17 +86,10 @@ int run_bench(const BenchOptions& o) {
   run.planners = names;
   const bool tty = !o.quiet && isatty(fileno(stderr));
 
-  // Every planner gets its own checker (so its counters are its own) and the tasks are
-  // interleaved: task i is planned by each planner in turn before task i + 1. On a shared
-  // machine a burst of load then falls on all planners alike, and the time ratios of one run
-  // compare like with like.
-  std::filesystem::create_directories(o.out);
-  std::vector<std::unique_ptr<CollisionChecker>> checkers;
-  std::vector<std::unique_ptr<QueryPlanner>> planners;
   for (const auto& name : names) {
-    checkers.push_back(std::make_unique<CollisionChecker>(
-        scenario.model, scenario.group, scenario.collision, scenario.disabled_collisions));
-    checkers.back()->set_attached(scenario.attached);
+    CollisionChecker checker(scenario.model, scenario.group, scenario.collision,
+                             scenario.disabled_collisions);
+    checker.set_attached(scenario.attached);
     PlannerOptions po;
     po.time_limit_s = o.time_limit_s;
     po.max_iterations = o.max_iterations;
@@ -107,17 +98,13 @@ int run_bench(const BenchOptions& o) {
     po.db_path = (std::filesystem::path(o.out) / "agp_tasks.db").string();
     po.fresh_db = true;
     po.durable_db = false;  // WAL + synchronous=NORMAL: consistent, no fsync per insert
-    planners.push_back(make_planner(name, scenario, *checkers.back(), po));
-  }
-  std::vector<std::vector<BenchRecord>> records(names.size());
-  for (int i = 0; i < n; ++i) {
-    const Task& task = tasks[static_cast<std::size_t>(i)];
-    const std::uint64_t task_seed = Rng::derive(seed, static_cast<std::uint64_t>(i)).next();
-    for (std::size_t p = 0; p < names.size(); ++p) {
-      const std::string& name = names[p];
-      CollisionChecker& checker = *checkers[p];
+    std::filesystem::create_directories(o.out);
+    auto planner = make_planner(name, scenario, checker, po);
+    for (int i = 0; i < n; ++i) {
+      const Task& task = tasks[static_cast<std::size_t>(i)];
       checker.set_environment(task.environment);
-      QueryOutcome q = planners[p]->solve(task, task_seed);
+      const std::uint64_t task_seed = Rng::derive(seed, static_cast<std::uint64_t>(i)).next();
+      QueryOutcome q = planner->solve(task, task_seed);
       BenchRecord r;
       r.task = i;
       r.planner = name;
@@ -132,16 +119,14 @@ int run_bench(const BenchOptions& o) {
             end_effector_path_length(scenario, checker.space(), q.path, checker.edge_resolution());
       r.db_entries = q.db_entries;
       r.used_example = q.used_example;
-      records[p].push_back(r);
+      run.records.push_back(r);
       if (q.status == PlanStatus::kInvalidStart || q.status == PlanStatus::kInvalidGoal ||
           q.status == PlanStatus::kInvalidInput)
         std::cerr << "\nagp bench: " << name << " task " << i << ": " << to_string(q.status) << ": "
                   << q.message << "\n";
+      progress(name, i + 1, n, tty);
     }
-    progress("all planners", i + 1, n, tty);
   }
-  for (auto& per_planner : records)
-    run.records.insert(run.records.end(), per_planner.begin(), per_planner.end());
   write_bench_outputs(run, o.out);
   const auto sums = summarize(run);
   std::printf("%-16s %8s %12s %10s %10s %10s %12s %10s\n", "planner", "solved", "total_s",
