@@ -45,3 +45,9 @@ tasks:
     kind: random_free
     ee_region: {frame: wall, min: [0.00, 0.05, 0.80], max: [0.60, 0.40, 1.80]}
     max_attempts: 1000000
+
+# AGP settings tuned for this scene (the keys of agp bench --agp; docs/scenarios.md). The
+# similarity threshold is the one setting worth tuning per scene: docs/benchmarks.md's
+# threshold block sweeps it on every thesis scene and docs/agp.md reads the sweep.
+agp:
+  max_distance: 8

@@ -74,3 +74,9 @@ tasks:
     - {frame: shelf, translation: {x: [-0.03, 0.03], y: [-0.05, 0.05]}, yaw: [-0.08, 0.08], keep_free: [start], max_attempts: 1000}
     - {obstacles: [book_0a, book_1a, book_2a], translation_frame: shelf, translation: {y: [0.0, 0.08]}, keep_free: [start], max_attempts: 1000}
     - {obstacles: [book_0b, book_1b, book_2b], translation_frame: shelf, translation: {y: [-0.08, 0.0]}, keep_free: [start], max_attempts: 1000}
+
+# AGP settings tuned for this scene (the keys of agp bench --agp; docs/scenarios.md). The
+# similarity threshold is the one setting worth tuning per scene: docs/benchmarks.md's
+# threshold block sweeps it on every thesis scene and docs/agp.md reads the sweep.
+agp:
+  max_distance: 8

@@ -139,6 +139,13 @@ SENSITIVITY = [
 SENSITIVITY_SCENARIO = os.environ.get("AGP_SENSITIVITY_SCENARIO", "thesis_a")
 
 
+def agp_run(scene, key, value, tag):
+    """One `agp bench --planners agp --agp KEY=VALUE` run: its summary and its command."""
+    d, c = bench_dirs([scene], "agp", extra=["--agp", f"{key}={value}"], tag=tag)
+    with open(os.path.join(d[0], "summary.json")) as f:
+        return json.load(f)["planners"][0], c
+
+
 def sensitivity_block():
     base, cmds = bench_dirs([SENSITIVITY_SCENARIO], "rrtconnect,agp", tag="sens_base")
     with open(os.path.join(base[0], "summary.json")) as f:
@@ -148,11 +155,8 @@ def sensitivity_block():
             "checks/task | DB entries |", "|---|---:|---:|---:|---:|---:|---:|---:|---:|"]
     for key, values in SENSITIVITY:
         for v in values:
-            d, c = bench_dirs([SENSITIVITY_SCENARIO], "agp", extra=["--agp", f"{key}={v}"],
-                              tag=f"sens_{key}_{v}")
+            p, c = agp_run(SENSITIVITY_SCENARIO, key, v, f"sens_{key}_{v}")
             cmds += c
-            with open(os.path.join(d[0], "summary.json")) as f:
-                p = json.load(f)["planners"][0]
             rows.append(f"| {key} | {v} | {p['total_time_s']:.3f} | "
                         f"{p['total_time_s'] / rrt:.2f} | {100 * p['success_rate']:.1f} % | "
                         f"{p['median_ms']:.2f} | {p['p99_ms']:.2f} | "
@@ -160,6 +164,37 @@ def sensitivity_block():
     note = (f"\nScenario {SENSITIVITY_SCENARIO}, {TASKS} tasks, seed 1. RRT-Connect in the same "
             f"run: {rrt:.3f} s total. Each row changes one setting from its default.\n\n")
     return stamp(cmds[:2] + ["... one run per row, --agp KEY=VALUE"]) + note + "\n".join(rows) + "\n"
+
+
+# The similarity threshold on every thesis scene and the unstructured one: the setting the
+# scenario files tune (their `agp:` maps); the command line's --agp overrides the file's.
+THRESHOLDS = ["2", "4", "8", "16"]
+
+
+def threshold_block():
+    scenes = THESIS + ["unstructured"]
+    base, cmds = bench_dirs(scenes, "rrtconnect", tag="thr_base")
+    rrt = {}
+    for s, d in zip(scenes, base):
+        with open(os.path.join(d, "summary.json")) as f:
+            rrt[s] = json.load(f)["planners"][0]["total_time_s"]
+    head = "| max_distance | " + " | ".join(scenes) + " |"
+    rows = [head, "|---:|" + "---:|" * len(scenes)]
+    cells = {v: [] for v in THRESHOLDS}
+    for s in scenes:
+        for v in THRESHOLDS:
+            p, c = agp_run(s, "max_distance", v, f"thr_{v}")
+            cmds += c
+            cells[v].append(f"{p['total_time_s'] / rrt[s]:.2f} ({p['median_ms']:.2f} ms, "
+                            f"{p['mean_collision_checks']:.0f}, {p['db_entries']})")
+    for v in THRESHOLDS:
+        rows.append(f"| {v} | " + " | ".join(cells[v]) + " |")
+    rows.append("| RRT-Connect total s | " + " | ".join(f"{rrt[s]:.4g}" for s in scenes) + " |")
+    note = (f"\n{TASKS} tasks, seed 1, 5 s limit. Each cell: AGP total time / RRT-Connect total "
+            "time (RRT-Connect run just before, alone), then AGP's median per task, mean "
+            "collision checks per task and database entries at the end.\n\n")
+    return (stamp(cmds[:1] + ["... one per scene, then per scene and value:", cmds[len(scenes)],
+                              "..."]) + note + "\n".join(rows) + "\n")
 
 
 def load_gbench(binary):
@@ -245,6 +280,7 @@ BLOCKS = {
     "nn": lambda: gbench_block("nearest_neighbors_bench"),
     "planning": planning_block,
     "sensitivity": sensitivity_block,
+    "threshold": threshold_block,
     "targets": targets_block,  # last: reads the outputs of the others
 }
 

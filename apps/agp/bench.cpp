@@ -13,6 +13,7 @@
 #include "agp/collision/collision_checker.hpp"
 #include "agp/core/error.hpp"
 #include "agp/core/random.hpp"
+#include "agp/experience/agp_setting_keys.hpp"
 #include "agp/io/bench_results.hpp"
 #include "agp/io/scenario.hpp"
 #include "commands.hpp"

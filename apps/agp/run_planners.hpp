@@ -41,9 +41,6 @@ struct PlannerOptions {
   std::vector<std::string> agp_settings;
 };
 
-// The KEY=VALUE names accepted in PlannerOptions::agp_settings, with what each sets.
-std::vector<std::pair<std::string, std::string>> agp_setting_keys();
-
 class QueryPlanner {
  public:
   virtual ~QueryPlanner() = default;

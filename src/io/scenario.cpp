@@ -769,8 +769,8 @@ struct Parser {
   }
 
   Scenario parse(const YNode& root) {
-    root.allow_keys(
-        {"name", "description", "seed", "robot", "collision", "frames", "obstacles", "tasks"});
+    root.allow_keys({"name", "description", "seed", "robot", "collision", "frames", "obstacles",
+                     "tasks", "agp"});
     sc.source = file;
     sc.name = root.get_string("name", std::filesystem::path(file).stem().string());
     sc.description = root.get_string("description", "");
@@ -780,6 +780,15 @@ struct Parser {
     if (root.has("frames")) read_frames(root.child("frames"));
     if (root.has("obstacles")) read_obstacles(root.child("obstacles"));
     read_tasks(root.required("tasks"));
+    if (root.has("agp")) {
+      const YNode agp = root.child("agp");
+      agp.require_map();
+      for (const std::string& key : agp.keys()) {
+        const YNode v = agp.child(key);
+        (void)v.as_double();  // a number (the message names the file and line)
+        sc.agp_settings.push_back(key + "=" + v.as_string());
+      }
+    }
     sc.environment = nominal_environment();
     sc.task_count = gen.count;
     sc.generator = std::make_shared<const TaskGeneratorSpec>(std::move(gen));

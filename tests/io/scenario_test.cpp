@@ -562,6 +562,19 @@ TEST(Scenario, ThesisScenariosAreExpressible) {
 
 // ------------------------------------------------------------------------- errors
 
+// The `agp:` map keeps the scene's tuned AGP settings as KEY=VALUE texts, in file order;
+// a value that is not a number is refused with the file, line and key.
+TEST(Scenario, AgpSettingsOfTheScene) {
+  const Scenario s =
+      parse_scenario(panda(kReadyTask + "agp:\n  max_distance: 8\n  h2: 2.5\n"), kInline);
+  EXPECT_EQ(s.agp_settings, (std::vector<std::string>{"max_distance=8", "h2=2.5"}));
+  EXPECT_TRUE(parse_scenario(panda(kReadyTask), kInline).agp_settings.empty());
+  const std::string e = parse_error(panda(kReadyTask + "agp:\n  max_distance: far\n"));
+  EXPECT_THAT(e, HasSubstr("inline.yaml:"));
+  EXPECT_THAT(e, HasSubstr("agp.max_distance"));
+  EXPECT_THAT(e, HasSubstr("expected a number, got 'far'"));
+}
+
 TEST(Scenario, ErrorsNameFileLineAndKey) {
   // A typo: file, line (1-based), key path and a suggestion.
   std::string e = parse_error(

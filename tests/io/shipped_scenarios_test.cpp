@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "agp/collision/collision_checker.hpp"
+#include "agp/experience/agp_setting_keys.hpp"
 #include "agp/io/scenario.hpp"
 #include "agp/model/config_space.hpp"
 #include "agp/planning/rrt_connect.hpp"
@@ -117,6 +118,41 @@ TEST(ShippedScenarios, AllLoadAndTheThesisScenesAreThere) {
     const Scenario s = load_scenario(kScenarios + name + ".yaml");
     ASSERT_TRUE(s.attached.has_value()) << name;
     EXPECT_EQ(s.attached->name, "book");
+  }
+}
+
+// Every scene's `agp:` settings name known keys with valid values (agp bench would refuse
+// them at its start otherwise), and the tuned thresholds are the ones docs/agp.md gives.
+TEST(ShippedScenarios, AgpSettingsApply) {
+  for (const auto& f : shipped_files()) {
+    SCOPED_TRACE(f);
+    const Scenario s = load_scenario(f);
+    AgpSettings settings;
+    TaskDatabaseOptions db;
+    for (const std::string& kv : s.agp_settings)
+      ASSERT_NO_THROW(apply_agp_setting(kv, settings, db));
+    EXPECT_NO_THROW(settings.validate());
+  }
+  const std::map<std::string, double> tuned = {{"thesis_a", 2.0},
+                                               {"thesis_b", 8.0},
+                                               {"thesis_c", 8.0},
+                                               {"thesis_d", 16.0},
+                                               {"unstructured", 2.0}};
+  for (const auto& [name, max_distance] : tuned) {
+    AgpSettings settings;
+    TaskDatabaseOptions db;
+    for (const std::string& kv : load_scenario(kScenarios + name + ".yaml").agp_settings)
+      apply_agp_setting(kv, settings, db);
+    EXPECT_EQ(settings.comparison.max_distance, max_distance) << name;
+  }
+  AgpSettings settings;
+  TaskDatabaseOptions db;
+  try {
+    apply_agp_setting("max_distanse=3", settings, db);
+    ADD_FAILURE() << "an unknown key was accepted";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("unknown key 'max_distanse'"), std::string::npos)
+        << e.what();
   }
 }
 

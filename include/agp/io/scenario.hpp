@@ -49,6 +49,10 @@ struct Scenario {
   std::vector<std::pair<std::string, std::string>> disabled_collisions;
   std::uint64_t default_seed = 0;
   int task_count = 1;  // tasks.count: the sequence length run by default
+  // The file's `agp:` map as "KEY=VALUE" texts, in file order: AGP settings tuned for this
+  // scene (keys of `agp bench --agp`, applied before the command line's). Numbers checked
+  // here, keys when a planner is made.
+  std::vector<std::string> agp_settings;
   // How tasks vary (agp/io/scenario_spec.hpp); shared so Scenario stays cheap to copy.
   std::shared_ptr<const TaskGeneratorSpec> generator;
 };
