@@ -99,6 +99,9 @@ int run_bench(const BenchOptions& o) {
     po.db_path = (std::filesystem::path(o.out) / "agp_tasks.db").string();
     po.fresh_db = true;
     po.durable_db = false;  // WAL + synchronous=NORMAL: consistent, no fsync per insert
+    // The task database commits on its writer thread, as a real-time user would run it; the
+    // writer's time is reported as background_write_s beside the planner's.
+    po.write_behind_db = true;
     std::filesystem::create_directories(o.out);
     auto planner = make_planner(name, scenario, checker, po);
     for (int i = 0; i < n; ++i) {
@@ -127,6 +130,7 @@ int run_bench(const BenchOptions& o) {
                   << q.message << "\n";
       progress(name, i + 1, n, tty);
     }
+    run.background_write_s[name] = planner->finish();
   }
   write_bench_outputs(run, o.out);
   const auto sums = summarize(run);

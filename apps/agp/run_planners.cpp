@@ -71,6 +71,7 @@ class AgpQueryPlanner final : public QueryPlanner {
     }
     TaskDatabaseOptions db_options;
     db_options.durable = o.durable_db;
+    db_options.write_behind = o.write_behind_db;
     AgpSettings settings;
     settings.scenario = scenario.name;
     settings.planning.planner.time_limit_s = o.time_limit_s;
@@ -91,6 +92,10 @@ class AgpQueryPlanner final : public QueryPlanner {
     planner_ = std::make_unique<AgpPlanner>(scenario.model, scenario.group, *database_, settings);
   }
   const std::string& name() const override { return name_; }
+  double finish() override {
+    database_->flush();
+    return database_->background_write_s();
+  }
   QueryOutcome solve(const Task& task, std::uint64_t seed) override {
     QueryOutcome out;
     const auto t0 = Clock::now();

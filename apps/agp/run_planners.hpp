@@ -33,9 +33,10 @@ struct PlannerOptions {
   double time_limit_s = 5.0;
   std::uint64_t max_iterations = 0;
   double range = 1.0;
-  std::string db_path;     // agp: SQLite file ("" or ":memory:" for a transient database)
-  bool fresh_db = false;   // agp: delete the file first (benchmarks start from empty)
-  bool durable_db = true;  // agp: synchronous=FULL
+  std::string db_path;           // agp: SQLite file ("" or ":memory:" for a transient database)
+  bool fresh_db = false;         // agp: delete the file first (benchmarks start from empty)
+  bool durable_db = true;        // agp: synchronous=FULL
+  bool write_behind_db = false;  // agp: TaskDatabaseOptions::write_behind
   // agp: KEY=VALUE overrides of AgpSettings (see agp_setting_keys()), e.g. for the sensitivity
   // table of docs/benchmarks.md.
   std::vector<std::string> agp_settings;
@@ -47,6 +48,9 @@ class QueryPlanner {
   virtual const std::string& name() const = 0;
   // The checker's environment is already set to the task's.
   virtual QueryOutcome solve(const Task& task, std::uint64_t seed) = 0;
+  // After the last task: waits for any background work (agp: the database writer), throws
+  // its error, and returns the time it took outside solve().
+  virtual double finish() { return 0.0; }
 };
 
 // Known names: rrtconnect, agp, ompl-rrtconnect, ompl-lightning, ompl-thunder (the OMPL ones

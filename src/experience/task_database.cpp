@@ -6,11 +6,16 @@
 #include <bit>
 #include <chrono>
 #include <cmath>
+#include <condition_variable>
 #include <cstring>
 #include <ctime>
+#include <deque>
+#include <iostream>
 #include <limits>
+#include <mutex>
 #include <nlohmann/json.hpp>
 #include <sstream>
+#include <thread>
 #include <utility>
 
 #include "agp/core/error.hpp"
@@ -746,11 +751,13 @@ CREATE TABLE tasks (
 
 struct TaskDatabase::Sqlite {
   sqlite3* db = nullptr;
+  std::string path;  // for the destructor's message
   // Prepared once, reused by every insert (preparing costs about as much as the insert).
   sqlite3_stmt* begin = nullptr;
   sqlite3_stmt* insert = nullptr;
   sqlite3_stmt* commit = nullptr;
   ~Sqlite() {
+    stop_writer(path);
     for (sqlite3_stmt* st : {begin, insert, commit}) sqlite3_finalize(st);
     if (db != nullptr) sqlite3_close_v2(db);
   }
@@ -766,6 +773,72 @@ struct TaskDatabase::Sqlite {
     sqlite3_reset(st);
     if (rc != SQLITE_DONE && rc != SQLITE_ROW)
       AGP_THROW("task database '" << file << "': " << sqlite3_errmsg(db));
+  }
+  // One row in its own transaction; with `id` > 0 the row gets that id. Returns the row's id.
+  std::int64_t write(const TaskRecord& record, std::int64_t id, const std::string& file);
+
+  // Write-behind (TaskDatabaseOptions::write_behind): rows queued by insert(), committed in
+  // order by `writer`. Only the writer touches `db` once the database is open.
+  struct Writer {
+    std::mutex m;
+    std::condition_variable work, idle;
+    std::deque<TaskRecord> queue;
+    bool busy = false, stop = false;
+    std::string error;  // the first failed write
+    double busy_s = 0.0;
+    std::thread thread;
+  };
+  std::unique_ptr<Writer> writer;
+
+  void start_writer(const std::string& file) {
+    writer = std::make_unique<Writer>();
+    writer->thread = std::thread([this, file] {
+      Writer& w = *writer;
+      std::unique_lock lock(w.m);
+      for (;;) {
+        w.work.wait(lock, [&] { return w.stop || !w.queue.empty(); });
+        if (w.queue.empty()) return;  // stop, nothing left
+        TaskRecord r = std::move(w.queue.front());
+        w.queue.pop_front();
+        w.busy = true;
+        lock.unlock();
+        const auto t0 = std::chrono::steady_clock::now();
+        std::string why;
+        try {
+          write(r, r.id, file);
+        } catch (const std::exception& e) {
+          why = e.what();
+        }
+        const double dt =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        lock.lock();
+        w.busy_s += dt;
+        if (!why.empty() && w.error.empty())
+          w.error = "task " + std::to_string(r.id) + " was not written: " + why;
+        w.busy = false;
+        if (w.queue.empty()) w.idle.notify_all();
+      }
+    });
+  }
+  // Waits for the queue to drain; returns the first write error ("" if none).
+  std::string drain() {
+    if (!writer) return {};
+    std::unique_lock lock(writer->m);
+    writer->idle.wait(lock, [&] { return writer->queue.empty() && !writer->busy; });
+    return writer->error;
+  }
+  void stop_writer(const std::string& file) {
+    if (!writer) return;
+    const std::string error = drain();
+    {
+      std::lock_guard lock(writer->m);
+      writer->stop = true;
+    }
+    writer->work.notify_all();
+    writer->thread.join();
+    // A destructor cannot throw: a lost write is at least said (the caller skipped flush()).
+    if (!error.empty()) std::cerr << "agp: task database '" << file << "': " << error << "\n";
+    writer.reset();
   }
 };
 
@@ -901,6 +974,10 @@ TaskDatabase::TaskDatabase(const std::string& path, const ConfigSpace& space,
                                 << " per frame; use the same settings or another database");
   }
 
+  if (options_.write_behind && !options_.read_only && !memory) {
+    // This connection assigns the ids: no other may write (or, in WAL with this mode, read).
+    exec(db, "PRAGMA locking_mode = EXCLUSIVE", file);
+  }
   if (!options_.read_only && !memory) {
     // WAL: readers never block the writer and a commit is one append to the log.
     Statement s(db, "PRAGMA journal_mode = WAL", file);
@@ -958,22 +1035,20 @@ TaskDatabase::TaskDatabase(const std::string& path, const ConfigSpace& space,
     } catch (const Error& e) {
       AGP_THROW(e.what());
     }
+    next_id_ = std::max(next_id_, r.id + 1);
     index_.add_unindexed(std::move(r));
   }
   index_.rebuild();
+  db_->path = file;
+  if (options_.write_behind && !options_.read_only) db_->start_writer(file);
 }
 
 TaskDatabase::~TaskDatabase() = default;
 TaskDatabase::TaskDatabase(TaskDatabase&&) noexcept = default;
 TaskDatabase& TaskDatabase::operator=(TaskDatabase&&) noexcept = default;
 
-std::int64_t TaskDatabase::insert(TaskRecord record) {
-  const std::string& file = path_;
-  AGP_DEMAND(db_ && db_->db != nullptr, "task database '" << file << "' is closed");
-  AGP_DEMAND(!options_.read_only, "task database '" << file << "' is opened read-only");
-  record.validate(signature_.nq, "task database '" + file + "', new task");
-  record.created_at = utc_now_iso8601();
-  sqlite3* db = db_->db;
+std::int64_t TaskDatabase::Sqlite::write(const TaskRecord& record, std::int64_t id,
+                                         const std::string& file) {
   const std::string init =
       encode_doubles(record.c_init.data(), static_cast<std::size_t>(record.nq()));
   const std::string goal =
@@ -982,14 +1057,14 @@ std::int64_t TaskDatabase::insert(TaskRecord record) {
   const std::string obstacles = obstacles_to_json(record.obstacles).dump();
 
   // One transaction per task: either the whole row is committed or nothing is.
-  db_->step_done(db_->prepared(db_->begin, "BEGIN IMMEDIATE", file), file);
+  step_done(prepared(begin, "BEGIN IMMEDIATE", file), file);
   try {
-    sqlite3_stmt* st = db_->prepared(
-        db_->insert,
-        "INSERT INTO tasks (created_at, scenario, source, example_id, nq, init, goal, "
-        "num_attractors, attractors, validation_insertions, obstacles) "
-        "VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11)",
-        file);
+    sqlite3_stmt* st =
+        prepared(insert,
+                 "INSERT INTO tasks (id, created_at, scenario, source, example_id, nq, init, goal, "
+                 "num_attractors, attractors, validation_insertions, obstacles) "
+                 "VALUES (?12, ?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11)",
+                 file);
     const std::string source(to_string(record.source));
     sqlite3_bind_text(st, 1, record.created_at.c_str(), -1, SQLITE_TRANSIENT);
     sqlite3_bind_text(st, 2, record.scenario.c_str(), -1, SQLITE_TRANSIENT);
@@ -1006,16 +1081,54 @@ std::int64_t TaskDatabase::insert(TaskRecord record) {
                       SQLITE_TRANSIENT);
     sqlite3_bind_int(st, 10, record.validation_insertions);
     sqlite3_bind_text(st, 11, obstacles.c_str(), -1, SQLITE_TRANSIENT);
-    db_->step_done(st, file);
-    record.id = sqlite3_last_insert_rowid(db);
-    db_->step_done(db_->prepared(db_->commit, "COMMIT", file), file);
+    if (id > 0)
+      sqlite3_bind_int64(st, 12, id);
+    else
+      sqlite3_bind_null(st, 12);  // NULL: SQLite picks the next rowid
+    step_done(st, file);
+    const std::int64_t written = sqlite3_last_insert_rowid(db);
+    step_done(prepared(commit, "COMMIT", file), file);
+    return written;
   } catch (...) {
     sqlite3_exec(db, "ROLLBACK", nullptr, nullptr, nullptr);
     throw;
   }
+}
+
+std::int64_t TaskDatabase::insert(TaskRecord record) {
+  const std::string& file = path_;
+  AGP_DEMAND(db_ && db_->db != nullptr, "task database '" << file << "' is closed");
+  AGP_DEMAND(!options_.read_only, "task database '" << file << "' is opened read-only");
+  record.validate(signature_.nq, "task database '" + file + "', new task");
+  record.created_at = utc_now_iso8601();
+  if (db_->writer) {
+    Sqlite::Writer& w = *db_->writer;
+    {
+      std::lock_guard lock(w.m);
+      AGP_DEMAND(w.error.empty(), "task database '" << file << "': an earlier write failed ("
+                                                    << w.error << "); no more tasks are taken");
+      record.id = next_id_++;
+      w.queue.push_back(record);
+    }
+    w.work.notify_one();
+  } else {
+    record.id = db_->write(record, 0, file);
+  }
   const std::int64_t id = record.id;
   index_.add(std::move(record));
   return id;
+}
+
+void TaskDatabase::flush() {
+  if (!db_) return;
+  const std::string error = db_->drain();
+  AGP_DEMAND(error.empty(), "task database '" << path_ << "': " << error);
+}
+
+double TaskDatabase::background_write_s() const {
+  if (!db_ || !db_->writer) return 0.0;
+  std::lock_guard lock(db_->writer->m);
+  return db_->writer->busy_s;
 }
 
 }  // namespace agp

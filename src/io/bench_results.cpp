@@ -167,6 +167,8 @@ std::vector<PlannerSummary> summarize(const BenchRun& run) {
   for (const auto& name : run.planners) {
     PlannerSummary s;
     s.planner = name;
+    if (const auto it = run.background_write_s.find(name); it != run.background_write_s.end())
+      s.background_write_s = it->second;
     std::vector<double> ms;
     double checks = 0, nodes = 0, lj = 0, le = 0;
     for (const auto* r : records_of(run, name)) {
@@ -230,7 +232,8 @@ void write_bench_outputs(const BenchRun& run, const std::string& dir) {
                              {"mean_nodes", s.mean_nodes},
                              {"mean_path_length_joint", s.mean_path_length_joint},
                              {"mean_path_length_ee_m", s.mean_path_length_ee_m},
-                             {"db_entries", s.db_entries}});
+                             {"db_entries", s.db_entries},
+                             {"background_write_s", s.background_write_s}});
   }
   {
     const fs::path p = fs::path(dir) / "summary.json";

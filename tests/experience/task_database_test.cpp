@@ -392,6 +392,79 @@ TEST_F(TaskDatabaseTest, FailedInsertLeavesTheDatabaseIntact) {
   EXPECT_EQ(TaskDatabase(file, space, signature).size(), 4u);
 }
 
+// Write-behind: insert() indexes at once and the writer thread commits the rows in order,
+// each in its own transaction; the destructor flushes; a reopened database holds every row;
+// ids continue; the file is locked for this connection while it is open.
+TEST_F(TaskDatabaseTest, WriteBehindCommitsEveryRowInOrder) {
+  TempDir dir;
+  const std::string file = dir.file("behind.db");
+  Rng rng(21);
+  TaskDatabaseOptions behind;
+  behind.write_behind = true;
+  std::vector<TaskRecord> written;
+  {
+    TaskDatabase db(file, space, signature, behind);
+    for (int i = 0; i < 40; ++i) {
+      EXPECT_EQ(db.insert(random_task(rng, i % 4, 2)), i + 1);
+      EXPECT_EQ(db.size(), static_cast<std::size_t>(i + 1));  // indexed at once
+      written.push_back(db.index().records().back());
+    }
+    db.flush();
+    EXPECT_GT(db.background_write_s(), 0.0);
+    EXPECT_EQ(db.pick(written[7].init(), written[7].goal(), written[7].obstacles, {}).id, 8);
+    // Another connection can neither open nor read it meanwhile (clear error, no hang).
+    TaskDatabaseOptions quick;
+    quick.busy_timeout_ms = 50;
+    const std::string e = error_of([&] { TaskDatabase other(file, space, signature, quick); });
+    EXPECT_NE(e.find(file), std::string::npos) << e;
+    EXPECT_NE(e.find("locked"), std::string::npos) << e;
+    for (int i = 0; i < 5; ++i)
+      written.push_back(db.index().record(db.insert(random_task(rng, 1, 1)) - 1));
+    // No flush: the destructor drains the queue.
+  }
+  EXPECT_EQ(raw_query(file, "SELECT count(*) FROM tasks"), "45");
+  TaskDatabase db(file, space, signature);
+  ASSERT_EQ(db.size(), written.size());
+  for (std::size_t i = 0; i < written.size(); ++i) {
+    const TaskRecord& a = written[i];
+    const TaskRecord& b = db.index().record(i);
+    EXPECT_EQ(a.id, b.id);
+    EXPECT_EQ(a.c_init, b.c_init);
+    EXPECT_EQ(a.attractors, b.attractors);
+    EXPECT_EQ(a.obstacles, b.obstacles);
+    EXPECT_EQ(a.created_at, b.created_at);
+  }
+  EXPECT_EQ(TaskDatabase(":memory:", space, signature).background_write_s(), 0.0);
+}
+
+// A queued write that fails is reported by flush() and by the next insert(), which is refused
+// from then on; the file keeps only the rows committed before.
+TEST_F(TaskDatabaseTest, WriteBehindFailureIsReportedAndStopsInserts) {
+  TempDir dir;
+  const std::string file = dir.file("behind_fail.db");
+  Rng rng(22);
+  {
+    TaskDatabase db(file, space, signature);
+    for (int i = 0; i < 3; ++i) db.insert(random_task(rng, 2, 2));
+  }
+  raw_exec(file,
+           "CREATE TRIGGER fail_insert BEFORE INSERT ON tasks BEGIN SELECT RAISE(ABORT, 'disk "
+           "full (injected)'); END;");
+  {
+    TaskDatabaseOptions behind;
+    behind.write_behind = true;
+    TaskDatabase db(file, space, signature, behind);
+    EXPECT_EQ(db.insert(random_task(rng, 2, 2)), 4);  // queued: the failure comes later
+    const std::string e = error_of([&] { db.flush(); });
+    EXPECT_NE(e.find("injected"), std::string::npos) << e;
+    EXPECT_NE(e.find("task 4 was not written"), std::string::npos) << e;
+    const std::string refused = error_of([&] { db.insert(random_task(rng, 1, 1)); });
+    EXPECT_NE(refused.find("an earlier write failed"), std::string::npos) << refused;
+    EXPECT_EQ(db.size(), 4u);  // the index kept the queued task; the file did not
+  }
+  EXPECT_EQ(raw_query(file, "SELECT count(*) FROM tasks"), "3");
+}
+
 TEST_F(TaskDatabaseTest, CorruptRowsAndFilesAreReportedNotLoaded) {
   TempDir dir;
   const std::string file = dir.file("corrupt.db");

@@ -157,6 +157,15 @@ struct TaskDatabaseOptions {
   bool durable = true;
   // How long to wait for another process's write lock before failing an insert or open.
   int busy_timeout_ms = 2000;
+  // Write-behind: insert() indexes the task at once and hands the row to a writer thread,
+  // which commits it in its own transaction as usual; the caller never waits for SQLite or
+  // the disk (a commit costs ~0.1 ms of mostly kernel time on the benchmark machine, as much
+  // as an easy query). The database is then locked for this connection alone (SQLite
+  // locking_mode EXCLUSIVE: ids are assigned here, other processes can neither write nor
+  // read it while it is open). flush() waits for the writer; the destructor flushes. A write
+  // that fails is reported by the next insert() and by flush(), and every later insert() is
+  // refused: the index then holds tasks the file does not.
+  bool write_behind = false;
   void validate() const;
 };
 
@@ -184,7 +193,16 @@ class TaskDatabase {
   // DBINSERTTASK: writes the task in its own transaction, then adds it to the index. Returns
   // its id (also set, with created_at, in the indexed copy). On failure nothing is written,
   // the index is unchanged and agp::Error names the file and the reason.
+  // With write_behind the row is queued instead (see TaskDatabaseOptions) and a failure of an
+  // earlier queued write is thrown here.
   std::int64_t insert(TaskRecord record);
+
+  // Waits until every queued row is committed; throws the first write error, if any. Without
+  // write_behind there is never anything to wait for.
+  void flush();
+  // Time the writer thread spent encoding and committing rows (0 without write_behind): the
+  // cost that write-behind takes off the caller.
+  double background_write_s() const;
 
   ExampleMatch pick(ConfigView c_init, ConfigView c_goal, const LocalObstacles& obstacles,
                     const TaskComparisonSettings& settings) const {
@@ -205,6 +223,7 @@ class TaskDatabase {
   ModelSignature signature_;
   TaskDatabaseOptions options_;
   TaskIndex index_;
+  std::int64_t next_id_ = 1;  // write_behind: the id of the next task
 };
 
 }  // namespace agp

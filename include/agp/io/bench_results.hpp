@@ -4,6 +4,7 @@
 // figure 2.5). Every figure in docs/benchmarks.md comes from these files.
 
 #include <cstdint>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -37,6 +38,9 @@ struct PlannerSummary {
   double mean_path_length_joint = 0.0;  // over solved tasks
   double mean_path_length_ee_m = 0.0;   // over solved tasks
   std::uint64_t db_entries = 0;         // after the last task
+  // Time a background thread spent for the planner outside the tasks' timed calls (agp: the
+  // task database's write-behind commits), so that it is reported, not hidden.
+  double background_write_s = 0.0;
 };
 
 struct BenchRun {
@@ -48,7 +52,8 @@ struct BenchRun {
   std::string git_sha;
   std::string command;  // the command line that produced the run
   std::vector<std::string> planners;
-  std::vector<BenchRecord> records;  // any order
+  std::vector<BenchRecord> records;                  // any order
+  std::map<std::string, double> background_write_s;  // by planner name (see PlannerSummary)
 };
 
 // Percentile by linear interpolation between order statistics (q in [0, 1]).
