@@ -82,6 +82,17 @@ struct ArmFixture : ::testing::Test {
   Group group = make_arm_group(model);
   ConfigSpace space{model, group};
   ModelSignature signature = model_signature(model, group);
+
+  // A database of three tasks whose next inserts SQLite aborts mid-transaction (a trigger).
+  void three_tasks_then_failing_inserts(const std::string& file, Rng& rng) const {
+    {
+      TaskDatabase db(file, space, signature);
+      for (int i = 0; i < 3; ++i) db.insert(random_task(rng, 2, 2));
+    }
+    raw_exec(file,
+             "CREATE TRIGGER fail_insert BEFORE INSERT ON tasks BEGIN SELECT RAISE(ABORT, "
+             "'disk full (injected)'); END;");
+  }
 };
 
 // ---------------------------------------------------------------------------- embedding
@@ -353,14 +364,7 @@ TEST_F(TaskDatabaseTest, FailedInsertLeavesTheDatabaseIntact) {
   TempDir dir;
   const std::string file = dir.file("intact.db");
   Rng rng(9);
-  {
-    TaskDatabase db(file, space, signature);
-    for (int i = 0; i < 3; ++i) db.insert(random_task(rng, 2, 2));
-  }
-  // An insert that SQLite aborts mid-transaction (injected with a trigger).
-  raw_exec(file,
-           "CREATE TRIGGER fail_insert BEFORE INSERT ON tasks BEGIN SELECT RAISE(ABORT, 'disk "
-           "full (injected)'); END;");
+  three_tasks_then_failing_inserts(file, rng);
   {
     TaskDatabase db(file, space, signature);
     const std::string e = error_of([&] { db.insert(random_task(rng, 2, 2)); });
@@ -443,13 +447,7 @@ TEST_F(TaskDatabaseTest, WriteBehindFailureIsReportedAndStopsInserts) {
   TempDir dir;
   const std::string file = dir.file("behind_fail.db");
   Rng rng(22);
-  {
-    TaskDatabase db(file, space, signature);
-    for (int i = 0; i < 3; ++i) db.insert(random_task(rng, 2, 2));
-  }
-  raw_exec(file,
-           "CREATE TRIGGER fail_insert BEFORE INSERT ON tasks BEGIN SELECT RAISE(ABORT, 'disk "
-           "full (injected)'); END;");
+  three_tasks_then_failing_inserts(file, rng);
   {
     TaskDatabaseOptions behind;
     behind.write_behind = true;
