@@ -121,7 +121,16 @@ def planning_block():
     thesis = run([os.path.join(BIN, "agp"), "report", "--thesis", *dirs[:4]])
     full = run([os.path.join(BIN, "agp"), "report", *dirs])
     strip = lambda text: text.split("\nMachine:")[0].rstrip() + "\n"
-    return (stamp(cmds + ["build/bin/agp report [--thesis] <the folders above>"]) +
+    writes = []
+    for d in dirs:
+        with open(os.path.join(d, "summary.json")) as f:
+            for p in json.load(f)["planners"]:
+                if p["planner"] == "agp":
+                    writes.append(f"{os.path.basename(d)} {p.get('background_write_s', 0):.3f} s")
+    note = ("\nAGP's task database commits on its writer thread (write-behind, docs/agp.md), "
+            "outside the per-task times below; the writer's total time per run: " +
+            ", ".join(writes) + ".\n")
+    return (stamp(cmds + ["build/bin/agp report [--thesis] <the folders above>"]) + note +
             "\n#### Table 2.1, thesis beside ours\n\n" + strip(thesis) +
             "\n#### Every planner\n\n" + strip(full))
 
