@@ -4,6 +4,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -67,6 +68,14 @@ int run_bench(const BenchOptions& o) {
   const std::uint64_t seed = o.seed_given ? o.seed : scenario.default_seed;
   const auto names = split_names(o.planners);
   AGP_DEMAND(!names.empty(), "--planners is empty");
+
+  // Bad AGP settings (the scenario's or --agp) are refused before any planner runs.
+  if (std::find(names.begin(), names.end(), "agp") != names.end()) {
+    PlannerOptions po;
+    po.agp_settings = o.agp_settings;
+    TaskDatabaseOptions db_options;
+    (void)agp_settings_for(scenario, po, db_options);
+  }
 
   // Generate the whole sequence first: every planner sees the same tasks, and task generation
   // (IK, rejection sampling) is not charged to any planner.

@@ -62,6 +62,32 @@ class RrtConnectPlanner final : public QueryPlanner {
   DefaultWorkspace<ConfigSpace> ws_;
 };
 
+}  // namespace
+
+AgpSettings agp_settings_for(const Scenario& scenario, const PlannerOptions& o,
+                             TaskDatabaseOptions& db_options) {
+  db_options.durable = o.durable_db;
+  db_options.write_behind = o.write_behind_db;
+  AgpSettings settings;
+  settings.scenario = scenario.name;
+  settings.planning.planner.time_limit_s = o.time_limit_s;
+  settings.planning.planner.max_iterations = o.max_iterations;
+  settings.planning.planner.range = o.range;
+  for (const std::string& kv : scenario.agp_settings) {
+    try {
+      apply_agp_setting(kv, settings, db_options);
+    } catch (const Error& e) {
+      AGP_THROW("scenario '" << scenario.source << "', agp: " << e.what());
+    }
+  }
+  for (const std::string& kv : o.agp_settings) apply_agp_setting(kv, settings, db_options);
+  settings.validate();
+  db_options.frames.validate();
+  return settings;
+}
+
+namespace {
+
 class AgpQueryPlanner final : public QueryPlanner {
  public:
   AgpQueryPlanner(const Scenario& scenario, CollisionChecker& checker, const PlannerOptions& o)
@@ -70,23 +96,7 @@ class AgpQueryPlanner final : public QueryPlanner {
       for (const char* suffix : {"", "-wal", "-shm"}) std::filesystem::remove(o.db_path + suffix);
     }
     TaskDatabaseOptions db_options;
-    db_options.durable = o.durable_db;
-    db_options.write_behind = o.write_behind_db;
-    AgpSettings settings;
-    settings.scenario = scenario.name;
-    settings.planning.planner.time_limit_s = o.time_limit_s;
-    settings.planning.planner.max_iterations = o.max_iterations;
-    settings.planning.planner.range = o.range;
-    for (const std::string& kv : scenario.agp_settings) {
-      try {
-        apply_agp_setting(kv, settings, db_options);
-      } catch (const Error& e) {
-        AGP_THROW("scenario '" << scenario.source << "', agp: " << e.what());
-      }
-    }
-    for (const std::string& kv : o.agp_settings) apply_agp_setting(kv, settings, db_options);
-    settings.validate();
-    db_options.frames.validate();
+    const AgpSettings settings = agp_settings_for(scenario, o, db_options);
     database_ = std::make_unique<TaskDatabase>(
         o.db_path, checker.space(), model_signature(scenario.model, scenario.group), db_options);
     planner_ = std::make_unique<AgpPlanner>(scenario.model, scenario.group, *database_, settings);

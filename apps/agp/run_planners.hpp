@@ -10,6 +10,8 @@
 
 #include "agp/collision/collision_checker.hpp"
 #include "agp/core/status.hpp"
+#include "agp/experience/agp_planner.hpp"
+#include "agp/experience/task_database.hpp"
 #include "agp/io/scenario.hpp"
 #include "agp/planning/path.hpp"
 
@@ -41,6 +43,11 @@ struct PlannerOptions {
   // table of docs/benchmarks.md.
   std::vector<std::string> agp_settings;
 };
+
+// AGP's settings for a scenario: defaults, then the scenario file's agp: map, then the command
+// line's --agp; also fills the database options. Throws agp::Error on a bad key or value.
+AgpSettings agp_settings_for(const Scenario& scenario, const PlannerOptions& options,
+                             TaskDatabaseOptions& db_options);
 
 class QueryPlanner {
  public:

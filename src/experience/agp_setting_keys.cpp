@@ -46,7 +46,7 @@ const AgpSettingKey kAgpSettingKeys[] = {
 void apply_agp_setting(const std::string& kv, AgpSettings& s, TaskDatabaseOptions& d) {
   const auto eq = kv.find('=');
   AGP_DEMAND(eq != std::string::npos && eq > 0,
-             "--agp '" << kv << "': expected KEY=VALUE (keys: h1 h2 max_distance ...)");
+             "AGP setting '" << kv << "': expected KEY=VALUE (keys: h1 h2 max_distance ...)");
   const std::string key = kv.substr(0, eq), text = kv.substr(eq + 1);
   double v = 0.0;
   std::size_t used = 0;
@@ -56,21 +56,21 @@ void apply_agp_setting(const std::string& kv, AgpSettings& s, TaskDatabaseOption
     used = 0;
   }
   AGP_DEMAND(used == text.size() && !text.empty(),
-             "--agp '" << kv << "': '" << text << "' is not a number");
+             "AGP setting '" << kv << "': '" << text << "' is not a number");
   if (key == "max_per_frame") {
     AGP_DEMAND(v >= 0 && v == std::floor(v) && v < 1e6,
-               "--agp max_per_frame must be a whole number >= 0, got " << text);
+               "AGP setting max_per_frame must be a whole number >= 0, got " << text);
     d.frames.max_per_frame = static_cast<int>(v);
     return;
   }
   if (key == "min_search_iterations") {
     AGP_DEMAND(v >= 0 && v == std::floor(v) && v < 1e15,
-               "--agp min_search_iterations must be a whole number >= 0, got " << text);
+               "AGP setting min_search_iterations must be a whole number >= 0, got " << text);
     s.conciseness.min_search_iterations = static_cast<std::uint64_t>(v);
     return;
   }
   if (key == "connect_when_uniform") {
-    AGP_DEMAND(v == 0.0 || v == 1.0, "--agp " << key << " must be 0 or 1, got " << text);
+    AGP_DEMAND(v == 0.0 || v == 1.0, "AGP setting " << key << " must be 0 or 1, got " << text);
     s.planning.connect_when_uniform = v == 1.0;
     return;
   }
@@ -82,13 +82,15 @@ void apply_agp_setting(const std::string& kv, AgpSettings& s, TaskDatabaseOption
   }
   std::ostringstream keys;
   for (const auto& [name, help] : agp_setting_keys()) keys << " " << name;
-  AGP_THROW("--agp '" << kv << "': unknown key '" << key << "'; known:" << keys.str());
+  AGP_THROW("AGP setting '" << kv << "': unknown key '" << key << "'; known:" << keys.str());
 }
 
 std::vector<std::pair<std::string, std::string>> agp_setting_keys() {
   std::vector<std::pair<std::string, std::string>> out;
   for (const AgpSettingKey& k : kAgpSettingKeys) out.emplace_back(k.name, k.help);
   out.emplace_back("max_per_frame", "at most this many relevant obstacles per frame (0: all)");
+  out.emplace_back("min_search_iterations",
+                   "conciseness: tasks whose search took fewer iterations are not stored");
   out.emplace_back(
       "connect_when_uniform",
       "1: uniform-phase iterations CONNECT the other tree (RRT-Connect), 0: extend only");

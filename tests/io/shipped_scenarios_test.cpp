@@ -147,6 +147,10 @@ TEST(ShippedScenarios, AgpSettingsApply) {
   }
   AgpSettings settings;
   TaskDatabaseOptions db;
+  for (const auto& [key, help] : agp_setting_keys()) {
+    EXPECT_NO_THROW(apply_agp_setting(key + "=1", settings, db)) << key;
+    EXPECT_FALSE(help.empty()) << key;
+  }
   try {
     apply_agp_setting("max_distanse=3", settings, db);
     ADD_FAILURE() << "an unknown key was accepted";
