@@ -34,8 +34,7 @@
 //    EXTEND of line 14 the other tree CONNECTs greedily towards the new node. Algorithm 2 taken
 //    literally would then be an extend-extend RRT with only line 11's bridge test, slower than
 //    the RRT-Connect AGP is compared with, so a misleading example would cost more than none
-//    (measured, 200 tasks, max_distance 8 / 16: thesis_c 20405 -> 15179 mean checks,
-//    thesis_d 27948 -> 4306 with one timeout fewer).
+//    (compare agp bench --agp connect_when_uniform=0 and =1 on thesis_c or thesis_d).
 //  * An empty attractor list is plain RRT-Connect (line 2).
 // Found paths are re-validated at the fine resolution and post-processed as RRT-Connect's
 // (agp/planning/tree_search.hpp); the raw path is kept for attractor extraction (thesis 2.4).
