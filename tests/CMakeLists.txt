@@ -29,7 +29,14 @@ foreach(dir IN LISTS test_dirs)
         AGP_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
         AGP_BINARY_DIR="${PROJECT_BINARY_DIR}")
       agp_set_warnings(${t})
-      gtest_discover_tests(${t} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+      if(AGP_SANITIZE AND module STREQUAL "ompl")
+        # libompl has no frame pointers: LeakSanitizer needs the slow unwinder to see the OMPL
+        # frame that tests/lsan.supp names (a leak inside OMPL 1.5.2's SPARSdb).
+        gtest_discover_tests(${t} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 ENVIRONMENT
+          "ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:fast_unwind_on_malloc=0")
+      else()
+        gtest_discover_tests(${t} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+      endif()
     endif()
   endif()
 endforeach()
