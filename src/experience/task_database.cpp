@@ -749,6 +749,11 @@ CREATE TABLE tasks (
 
 }  // namespace
 
+// Write-behind: how often the writer looks at its queue, and the queue length at which an
+// insert wakes it at once (a burst is not left waiting for the poll).
+constexpr std::chrono::milliseconds kWriterPoll{5};
+constexpr std::size_t kWriterBacklog = 64;
+
 struct TaskDatabase::Sqlite {
   sqlite3* db = nullptr;
   std::string path;  // for the destructor's message
@@ -796,8 +801,14 @@ struct TaskDatabase::Sqlite {
       Writer& w = *writer;
       std::unique_lock lock(w.m);
       for (;;) {
-        w.work.wait(lock, [&] { return w.stop || !w.queue.empty(); });
-        if (w.queue.empty()) return;  // stop, nothing left
+        if (w.queue.empty()) {
+          if (w.stop) return;
+          // Polled, not only notified: waking a waiting thread is a futex system call, which
+          // cost the inserting (planning) thread ~40 us on the benchmark machine; a poll every
+          // kWriterPoll costs the writer a wake-up and the caller nothing.
+          w.work.wait_for(lock, kWriterPoll);
+          continue;
+        }
         TaskRecord r = std::move(w.queue.front());
         w.queue.pop_front();
         w.busy = true;
@@ -823,6 +834,7 @@ struct TaskDatabase::Sqlite {
   // Waits for the queue to drain; returns the first write error ("" if none).
   std::string drain() {
     if (!writer) return {};
+    writer->work.notify_one();  // do not wait for the next poll
     std::unique_lock lock(writer->m);
     writer->idle.wait(lock, [&] { return writer->queue.empty() && !writer->busy; });
     return writer->error;
@@ -1103,14 +1115,16 @@ std::int64_t TaskDatabase::insert(TaskRecord record) {
   record.created_at = utc_now_iso8601();
   if (db_->writer) {
     Sqlite::Writer& w = *db_->writer;
+    bool backlog = false;
     {
       std::lock_guard lock(w.m);
       AGP_DEMAND(w.error.empty(), "task database '" << file << "': an earlier write failed ("
                                                     << w.error << "); no more tasks are taken");
       record.id = next_id_++;
       w.queue.push_back(record);
+      backlog = w.queue.size() >= kWriterBacklog;
     }
-    w.work.notify_one();
+    if (backlog) w.work.notify_one();  // else the writer's next poll takes it
   } else {
     record.id = db_->write(record, 0, file);
   }
