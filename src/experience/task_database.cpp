@@ -749,10 +749,13 @@ CREATE TABLE tasks (
 
 }  // namespace
 
-// Write-behind: how often the writer looks at its queue, and the queue length at which an
-// insert wakes it at once (a burst is not left waiting for the poll).
-constexpr std::chrono::milliseconds kWriterPoll{5};
-constexpr std::size_t kWriterBacklog = 64;
+// Write-behind: an insert wakes the writer once this many rows wait. Waking a waiting thread
+// is a futex system call, which cost the inserting (planning) thread ~40 us per insert on the
+// benchmark machine; a writer polling on a timer instead slowed the planner far more (its
+// wake-ups on the other logical core: thesis_d 1.16x -> 1.70x RRT-Connect's time for the same
+// checks). Up to kWriterBatch - 1 rows thus wait in memory until the next batch, flush() or
+// the destructor.
+constexpr std::size_t kWriterBatch = 8;
 
 struct TaskDatabase::Sqlite {
   sqlite3* db = nullptr;
@@ -789,7 +792,8 @@ struct TaskDatabase::Sqlite {
     std::condition_variable work, idle;
     std::deque<TaskRecord> queue;
     bool busy = false, stop = false;
-    std::string error;  // the first failed write
+    bool flush = false;  // write what is queued even if fewer than kWriterBatch rows
+    std::string error;   // the first failed write
     double busy_s = 0.0;
     std::thread thread;
   };
@@ -801,41 +805,41 @@ struct TaskDatabase::Sqlite {
       Writer& w = *writer;
       std::unique_lock lock(w.m);
       for (;;) {
-        if (w.queue.empty()) {
-          if (w.stop) return;
-          // Polled, not only notified: waking a waiting thread is a futex system call, which
-          // cost the inserting (planning) thread ~40 us on the benchmark machine; a poll every
-          // kWriterPoll costs the writer a wake-up and the caller nothing.
-          w.work.wait_for(lock, kWriterPoll);
-          continue;
+        // Woken by insert() once kWriterBatch rows wait, and by flush() and the destructor;
+        // never on a timer (see kWriterBatch). Once awake it writes the whole queue.
+        w.work.wait(lock, [&] { return w.stop || w.queue.size() >= kWriterBatch || w.flush; });
+        while (!w.queue.empty()) {
+          TaskRecord r = std::move(w.queue.front());
+          w.queue.pop_front();
+          w.busy = true;
+          lock.unlock();
+          const auto t0 = std::chrono::steady_clock::now();
+          std::string why;
+          try {
+            write(r, r.id, file);
+          } catch (const std::exception& e) {
+            why = e.what();
+          }
+          const double dt =
+              std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+          lock.lock();
+          w.busy_s += dt;
+          if (!why.empty() && w.error.empty())
+            w.error = "task " + std::to_string(r.id) + " was not written: " + why;
+          w.busy = false;
         }
-        TaskRecord r = std::move(w.queue.front());
-        w.queue.pop_front();
-        w.busy = true;
-        lock.unlock();
-        const auto t0 = std::chrono::steady_clock::now();
-        std::string why;
-        try {
-          write(r, r.id, file);
-        } catch (const std::exception& e) {
-          why = e.what();
-        }
-        const double dt =
-            std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-        lock.lock();
-        w.busy_s += dt;
-        if (!why.empty() && w.error.empty())
-          w.error = "task " + std::to_string(r.id) + " was not written: " + why;
-        w.busy = false;
-        if (w.queue.empty()) w.idle.notify_all();
+        w.flush = false;
+        w.idle.notify_all();
+        if (w.stop) return;
       }
     });
   }
   // Waits for the queue to drain; returns the first write error ("" if none).
   std::string drain() {
     if (!writer) return {};
-    writer->work.notify_one();  // do not wait for the next poll
     std::unique_lock lock(writer->m);
+    writer->flush = true;
+    writer->work.notify_one();
     writer->idle.wait(lock, [&] { return writer->queue.empty() && !writer->busy; });
     return writer->error;
   }
@@ -1115,16 +1119,16 @@ std::int64_t TaskDatabase::insert(TaskRecord record) {
   record.created_at = utc_now_iso8601();
   if (db_->writer) {
     Sqlite::Writer& w = *db_->writer;
-    bool backlog = false;
+    bool batch = false;
     {
       std::lock_guard lock(w.m);
       AGP_DEMAND(w.error.empty(), "task database '" << file << "': an earlier write failed ("
                                                     << w.error << "); no more tasks are taken");
       record.id = next_id_++;
       w.queue.push_back(record);
-      backlog = w.queue.size() >= kWriterBacklog;
+      batch = w.queue.size() >= kWriterBatch;
     }
-    if (backlog) w.work.notify_one();  // else the writer's next poll takes it
+    if (batch) w.work.notify_one();
   } else {
     record.id = db_->write(record, 0, file);
   }
