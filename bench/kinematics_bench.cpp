@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "agp/core/random.hpp"
+#include "agp/core/types.hpp"
 #include "agp/io/urdf.hpp"
 #include "agp/model/config_space.hpp"
 #include "agp/model/humanoid.hpp"
@@ -62,17 +63,13 @@ const Setup& setup(const std::string& which, bool ball) {
   return ball ? human_ball : human;
 }
 
-ConfigView view(const VecX& v) {
-  return {v.data(), static_cast<std::size_t>(v.size())};
-}
-
 // Full sweep over every link (the whole body for the human: 51 links, 35 when merged).
 void BM_FkFull(benchmark::State& state, const char* which, bool ball) {
   const Setup& s = setup(which, ball);
   Data d(s.model);
   std::size_t i = 0;
   for (auto _ : state) {
-    forward_kinematics(s.model, view(s.full_configs[i++ & 1023]), d);
+    forward_kinematics(s.model, as_config(s.full_configs[i++ & 1023]), d);
     benchmark::DoNotOptimize(d.X_WL.back());
   }
   state.counters["links"] = s.model.num_links();
@@ -82,10 +79,10 @@ void BM_FkFull(benchmark::State& state, const char* which, bool ball) {
 void BM_FkMovingLinks(benchmark::State& state, const char* which, bool ball) {
   const Setup& s = setup(which, ball);
   Data d(s.model);
-  forward_kinematics(s.model, view(s.full_configs[0]), d);
+  forward_kinematics(s.model, as_config(s.full_configs[0]), d);
   std::size_t i = 0;
   for (auto _ : state) {
-    forward_kinematics(s.model, s.moving, view(s.full_configs[i++ & 1023]), d);
+    forward_kinematics(s.model, s.moving, as_config(s.full_configs[i++ & 1023]), d);
     benchmark::DoNotOptimize(d.X_WL.back());
   }
   state.counters["links"] = static_cast<double>(s.moving.size());
@@ -97,7 +94,7 @@ void BM_EndEffectorPose(benchmark::State& state, const char* which, bool ball) {
   Data d(s.model);
   std::size_t i = 0;
   for (auto _ : state) {
-    const Iso3 X = end_effector_pose(s.model, s.group, view(s.group_configs[i++ & 1023]), d);
+    const Iso3 X = end_effector_pose(s.model, s.group, as_config(s.group_configs[i++ & 1023]), d);
     benchmark::DoNotOptimize(X);
   }
 }
@@ -108,7 +105,7 @@ void BM_Jacobian(benchmark::State& state, const char* which, bool ball) {
   Jacobian6X J(6, s.group.nv);
   std::size_t i = 0;
   for (auto _ : state) {
-    end_effector_pose(s.model, s.group, view(s.group_configs[i++ & 1023]), d);
+    end_effector_pose(s.model, s.group, as_config(s.group_configs[i++ & 1023]), d);
     end_effector_jacobian(s.model, s.group, d, J);
     benchmark::DoNotOptimize(J.data());
   }
@@ -132,7 +129,7 @@ void BM_SampleGaussian(benchmark::State& state, const char* which, bool ball) {
   VecX q(s.group.nq);
   std::size_t i = 0;
   for (auto _ : state) {
-    cs.sample_gaussian(rng, view(s.group_configs[i++ & 1023]), 0.2,
+    cs.sample_gaussian(rng, as_config(s.group_configs[i++ & 1023]), 0.2,
                        ConfigSpan(q.data(), static_cast<std::size_t>(q.size())));
     benchmark::DoNotOptimize(q.data());
   }
@@ -143,8 +140,8 @@ void BM_Distance(benchmark::State& state, const char* which, bool ball) {
   const ConfigSpace cs(s.model, s.group);
   std::size_t i = 0;
   for (auto _ : state) {
-    const double d =
-        cs.distance(view(s.group_configs[i & 1023]), view(s.group_configs[(i + 1) & 1023]));
+    const double d = cs.distance(as_config(s.group_configs[i & 1023]),
+                                 as_config(s.group_configs[(i + 1) & 1023]));
     ++i;
     benchmark::DoNotOptimize(d);
   }
@@ -157,7 +154,7 @@ void BM_SolveIk(benchmark::State& state, const char* which, bool ball) {
   Data d(s.model);
   std::vector<Iso3> targets;
   for (const VecX& q : s.group_configs)
-    targets.push_back(end_effector_pose(s.model, s.group, view(q), d));
+    targets.push_back(end_effector_pose(s.model, s.group, as_config(q), d));
   Rng rng(4);
   VecX q0(s.group.nq), q(s.group.nq);
   s.group.from_full(s.model, s.model.neutral(),

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "agp/core/error.hpp"
+#include "agp/core/types.hpp"
 #include "agp/experience/agp_planner.hpp"
 #include "agp/model/kinematics.hpp"
 #include "experience_test_util.hpp"
@@ -129,8 +130,8 @@ class AgpPlannerTest : public ::testing::Test {
       t.goal =
           arm_config(goal_yaw + rng.uniform(-0.05, 0.05), goal_pitch + rng.uniform(-0.05, 0.05),
                      goal_elbow + rng.uniform(-0.05, 0.05), 0.0);
-      if (space.within_limits(view(t.start)) && space.within_limits(view(t.goal)) &&
-          checker.is_valid(view(t.start)) && checker.is_valid(view(t.goal)))
+      if (space.within_limits(as_config(t.start)) && space.within_limits(as_config(t.goal)) &&
+          checker.is_valid(as_config(t.start)) && checker.is_valid(as_config(t.goal)))
         return t;
     }
     ADD_FAILURE() << "no valid task " << i;
@@ -148,8 +149,6 @@ class AgpPlannerTest : public ::testing::Test {
     s.conciseness.min_search_iterations = 0;
     return s;
   }
-
-  static ConfigView view(const VecX& q) { return {q.data(), static_cast<std::size_t>(q.size())}; }
 };
 
 TEST_F(AgpPlannerTest, SequenceReusesExamplesAndTheDatabaseStaysConcise) {
@@ -162,7 +161,7 @@ TEST_F(AgpPlannerTest, SequenceReusesExamplesAndTheDatabaseStaysConcise) {
   for (int i = 0; i < n; ++i) {
     const ToyTask t = make_task(i);
     checker.set_environment(t.env);
-    const AgpResult r = agp.plan(checker, t.env, view(t.start), view(t.goal), 100 + i);
+    const AgpResult r = agp.plan(checker, t.env, as_config(t.start), as_config(t.goal), 100 + i);
     ASSERT_TRUE(r.solved()) << "task " << i << ": " << to_string(r.plan.status) << " "
                             << r.plan.message;
     if (i == 0) {
@@ -227,7 +226,7 @@ TEST_F(AgpPlannerTest, EasyTasksAreNotStored) {
     const ToyTask t = make_task(i);
     checker.set_environment(t.env);
     const std::size_t before = db.size();
-    const AgpResult r = agp.plan(checker, t.env, view(t.start), view(t.goal), 100 + i);
+    const AgpResult r = agp.plan(checker, t.env, as_config(t.start), as_config(t.goal), 100 + i);
     ASSERT_TRUE(r.solved()) << "task " << i;
     if (r.decision == InsertDecision::kSkippedEasy) {
       ++easy;
@@ -251,10 +250,10 @@ TEST_F(AgpPlannerTest, ReplayingAStoredTaskPicksItAndStoresNothing) {
   ArmSphereChecker checker(model, group);
   const ToyTask t = make_task(3);
   checker.set_environment(t.env);
-  const AgpResult first = agp.plan(checker, t.env, view(t.start), view(t.goal), 7);
+  const AgpResult first = agp.plan(checker, t.env, as_config(t.start), as_config(t.goal), 7);
   ASSERT_TRUE(first.solved());
   ASSERT_EQ(first.decision, InsertDecision::kInsertedScratch);
-  const AgpResult again = agp.plan(checker, t.env, view(t.start), view(t.goal), 8);
+  const AgpResult again = agp.plan(checker, t.env, as_config(t.start), as_config(t.goal), 8);
   ASSERT_TRUE(again.solved());
   EXPECT_TRUE(again.guided());
   EXPECT_EQ(again.example_id, first.inserted_id);
@@ -276,7 +275,7 @@ TEST_F(AgpPlannerTest, SameSeedsSameDecisionsAndPaths) {
     for (int i = 0; i < 8; ++i) {
       const ToyTask t = make_task(i);
       checker.set_environment(t.env);
-      out.push_back(agp.plan(checker, t.env, view(t.start), view(t.goal), 500 + i));
+      out.push_back(agp.plan(checker, t.env, as_config(t.start), as_config(t.goal), 500 + i));
     }
     return out;
   };
@@ -299,19 +298,19 @@ TEST_F(AgpPlannerTest, BadQueriesAnswerAStatusAndStoreNothing) {
   VecX nan_start = t.start;
   nan_start[4] = std::nan("");
   AgpResult r;
-  ASSERT_NO_THROW(r = agp.plan(checker, t.env, view(nan_start), view(t.goal), 1));
+  ASSERT_NO_THROW(r = agp.plan(checker, t.env, as_config(nan_start), as_config(t.goal), 1));
   EXPECT_EQ(r.plan.status, PlanStatus::kInvalidStart);
   EXPECT_EQ(r.decision, InsertDecision::kSkippedUnsolved);
   const double short_goal[3] = {1, 0, 0};
-  ASSERT_NO_THROW(r = agp.plan(checker, t.env, view(t.start), ConfigView(short_goal, 3), 1));
+  ASSERT_NO_THROW(r = agp.plan(checker, t.env, as_config(t.start), ConfigView(short_goal, 3), 1));
   EXPECT_FALSE(r.solved());
   // A goal inside the obstacle.
   Environment blocked = t.env;
   Data data(model);
   blocked.obstacles[0].geometry.X_LG.translation() =
-      end_effector_pose(model, group, view(t.goal), data).translation();
+      end_effector_pose(model, group, as_config(t.goal), data).translation();
   checker.set_environment(blocked);
-  ASSERT_NO_THROW(r = agp.plan(checker, blocked, view(t.start), view(t.goal), 1));
+  ASSERT_NO_THROW(r = agp.plan(checker, blocked, as_config(t.start), as_config(t.goal), 1));
   EXPECT_EQ(r.plan.status, PlanStatus::kInvalidGoal);
   EXPECT_EQ(db.size(), 0u);
   // An iteration budget too small to solve: timeout, nothing stored.
@@ -319,7 +318,7 @@ TEST_F(AgpPlannerTest, BadQueriesAnswerAStatusAndStoreNothing) {
   tiny.planning.planner.max_iterations = 1;
   AgpPlanner agp_tiny(model, group, db, tiny);
   checker.set_environment(t.env);
-  r = agp_tiny.plan(checker, t.env, view(t.start), view(t.goal), 1);
+  r = agp_tiny.plan(checker, t.env, as_config(t.start), as_config(t.goal), 1);
   EXPECT_EQ(r.plan.status, PlanStatus::kTimeout);
   EXPECT_EQ(r.decision, InsertDecision::kSkippedUnsolved);
   EXPECT_EQ(db.size(), 0u);
@@ -340,7 +339,7 @@ TEST_F(AgpPlannerTest, DatabaseFailuresDoNotFailTheQuery) {
     ro.read_only = true;
     TaskDatabase db(file, space, signature, ro);
     AgpPlanner agp(model, group, db, settings());
-    const AgpResult r = agp.plan(checker, t.env, view(t.start), view(t.goal), 3);
+    const AgpResult r = agp.plan(checker, t.env, as_config(t.start), as_config(t.goal), 3);
     EXPECT_TRUE(r.solved());
     EXPECT_EQ(r.decision, InsertDecision::kSkippedReadOnly);
   }
@@ -355,7 +354,7 @@ TEST_F(AgpPlannerTest, DatabaseFailuresDoNotFailTheQuery) {
     sqlite3_close(raw);
     TaskDatabase db(file, space, signature);
     AgpPlanner agp(model, group, db, settings());
-    const AgpResult r = agp.plan(checker, t.env, view(t.start), view(t.goal), 3);
+    const AgpResult r = agp.plan(checker, t.env, as_config(t.start), as_config(t.goal), 3);
     EXPECT_TRUE(r.solved());
     EXPECT_EQ(r.decision, InsertDecision::kFailed);
     EXPECT_NE(r.db_error.find("injected failure"), std::string::npos) << r.db_error;

@@ -5,6 +5,7 @@
 // fail with the file, line and key.
 
 #include "agp/io/scenario.hpp"
+#include "agp/core/types.hpp"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -42,10 +43,6 @@ const std::string kSource = AGP_SOURCE_DIR;
 const std::string kScenarios = kSource + "/scenarios/";
 // Inline scenarios are "located" in tests/io/data so that their relative paths resolve there.
 const std::string kInline = kSource + "/tests/io/data/inline.yaml";
-
-ConfigView view(const VecX& q) {
-  return {q.data(), static_cast<std::size_t>(q.size())};
-}
 
 std::string error_of(const std::function<void()>& f) {
   try {
@@ -111,15 +108,15 @@ void expect_tasks_valid(const Scenario& s, const std::vector<Task>& tasks) {
   for (const Task& t : tasks) {
     ASSERT_EQ(t.start.size(), s.group.nq);
     ASSERT_EQ(t.goal.size(), s.group.nq);
-    EXPECT_TRUE(space.within_limits(view(t.start))) << "task " << t.index;
-    EXPECT_TRUE(space.within_limits(view(t.goal))) << "task " << t.index;
+    EXPECT_TRUE(space.within_limits(as_config(t.start))) << "task " << t.index;
+    EXPECT_TRUE(space.within_limits(as_config(t.goal))) << "task " << t.index;
     checker.set_environment(t.environment);
-    EXPECT_TRUE(checker.is_valid(view(t.start))) << "task " << t.index;
-    EXPECT_TRUE(checker.is_valid(view(t.goal))) << "task " << t.index;
+    EXPECT_TRUE(checker.is_valid(as_config(t.start))) << "task " << t.index;
+    EXPECT_TRUE(checker.is_valid(as_config(t.goal))) << "task " << t.index;
 #ifdef AGP_HAVE_FCL
     fcl.set_environment(t.environment);
-    EXPECT_FALSE(fcl.in_collision(view(t.start))) << "task " << t.index;
-    EXPECT_FALSE(fcl.in_collision(view(t.goal))) << "task " << t.index;
+    EXPECT_FALSE(fcl.in_collision(as_config(t.start))) << "task " << t.index;
+    EXPECT_FALSE(fcl.in_collision(as_config(t.goal))) << "task " << t.index;
 #endif
   }
 }
@@ -158,7 +155,7 @@ TEST(Scenario, HumanoidBookshelfTasksAreValidAndSomeGoalsAreInsideTheShelf) {
     if (!t.goal_target) continue;
     // The IK reached the target, and the target is between the boards, behind the front edge,
     // in the frame of the shelf as it stands in this task (recovered from the board's pose).
-    const Iso3 X_WT = end_effector_pose(s.model, s.group, view(t.goal), data);
+    const Iso3 X_WT = end_effector_pose(s.model, s.group, as_config(t.goal), data);
     EXPECT_LT((X_WT.translation() - t.goal_target->translation()).norm(), 2e-3) << t.index;
     Iso3 X_FB = Iso3::Identity();
     X_FB.translation() = Vec3(0.16, 0.0, 1.05);
@@ -186,8 +183,8 @@ TEST(Scenario, BallScenarioIsTheSameBodyAsTheRevoluteOne) {
   const auto& rs = rev.generator->start.config;
   const auto& bs = ball.generator->start.config;
   Data dr(rev.model), db(ball.model);
-  const Iso3 Xr = end_effector_pose(rev.model, rev.group, view(rs), dr);
-  const Iso3 Xb = end_effector_pose(ball.model, ball.group, view(bs), db);
+  const Iso3 Xr = end_effector_pose(rev.model, rev.group, as_config(rs), dr);
+  const Iso3 Xb = end_effector_pose(ball.model, ball.group, as_config(bs), db);
   EXPECT_TRUE(Xr.isApprox(Xb, 1e-9));
   const auto tasks = TaskGenerator(ball).make_range(ball.default_seed, 0, 15);
   expect_tasks_valid(ball, tasks);
@@ -415,12 +412,12 @@ TEST(Scenario, RandomFreeInARegionAndEeTargetsWithOrientation) {
   const Quat R_FT(Eigen::AngleAxisd(std::numbers::pi, Vec3::UnitX()));
   double largest_turn = 0.0;
   for (const Task& t : tasks) {
-    const Iso3 X_start = end_effector_pose(s.model, s.group, view(t.start), data);
+    const Iso3 X_start = end_effector_pose(s.model, s.group, as_config(t.start), data);
     const Box3 region{Vec3(0.3, -0.3, 0.5), Vec3(0.6, 0.3, 0.8)};
     EXPECT_TRUE(region.contains(X_start.translation()));
     EXPECT_FALSE(t.start_target.has_value());
     ASSERT_TRUE(t.goal_target.has_value());
-    const Iso3 X_goal = end_effector_pose(s.model, s.group, view(t.goal), data);
+    const Iso3 X_goal = end_effector_pose(s.model, s.group, as_config(t.goal), data);
     EXPECT_LT((X_goal.translation() - t.goal_target->translation()).norm(), 1.5e-3);
     EXPECT_LT(Quat(X_goal.linear()).angularDistance(Quat(t.goal_target->linear())), 2e-2);
     // The target in the shelf frame of the task (recovered from the board).
@@ -543,8 +540,10 @@ TEST(Scenario, ThesisScenariosAreExpressible) {
     expect_tasks_valid(b, tasks);
     Data data(b.model);
     for (const Task& t : tasks) {  // the wall is the plane y = -0.42: start outside, goal inside
-      EXPECT_LT(end_effector_pose(b.model, b.group, view(t.start), data).translation().y(), -0.42);
-      EXPECT_GT(end_effector_pose(b.model, b.group, view(t.goal), data).translation().y(), -0.42);
+      EXPECT_LT(end_effector_pose(b.model, b.group, as_config(t.start), data).translation().y(),
+                -0.42);
+      EXPECT_GT(end_effector_pose(b.model, b.group, as_config(t.goal), data).translation().y(),
+                -0.42);
     }
     EXPECT_TRUE(obstacle(tasks[0].environment, "wall_below")
                     .geometry.X_LG.isApprox(

@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "agp/collision/collision_checker.hpp"
+#include "agp/core/types.hpp"
 #include "agp/experience/agp_setting_keys.hpp"
 #include "agp/io/scenario.hpp"
 #include "agp/model/config_space.hpp"
@@ -29,10 +30,6 @@ const std::vector<std::string> kThesis = {"thesis_a", "thesis_b", "thesis_c", "t
 const std::vector<std::string> kNew = {"thesis_a", "thesis_b", "thesis_c", "thesis_d",
                                        "unstructured"};
 const std::vector<std::string> kWithBook = {"thesis_c", "thesis_d"};
-
-ConfigView view(const VecX& q) {
-  return {q.data(), static_cast<std::size_t>(q.size())};
-}
 
 std::vector<std::string> shipped_files() {
   std::vector<std::string> files;
@@ -173,11 +170,11 @@ TEST(ShippedScenarios, DeterministicAndFirstTasksFree) {
     checker.set_attached(s.attached);
     const ConfigSpace space(s.model, s.group);
     for (const Task& t : tasks) {
-      EXPECT_TRUE(space.within_limits(view(t.start))) << "task " << t.index;
-      EXPECT_TRUE(space.within_limits(view(t.goal))) << "task " << t.index;
+      EXPECT_TRUE(space.within_limits(as_config(t.start))) << "task " << t.index;
+      EXPECT_TRUE(space.within_limits(as_config(t.goal))) << "task " << t.index;
       checker.set_environment(t.environment);
-      EXPECT_TRUE(checker.is_valid(view(t.start))) << "task " << t.index;
-      EXPECT_TRUE(checker.is_valid(view(t.goal))) << "task " << t.index;
+      EXPECT_TRUE(checker.is_valid(as_config(t.start))) << "task " << t.index;
+      EXPECT_TRUE(checker.is_valid(as_config(t.goal))) << "task " << t.index;
     }
   }
 }
@@ -234,7 +231,7 @@ TEST(ShippedScenarios, ThesisScenesAreHardForRrtConnect) {
       ps.max_iterations = 20000;
       ps.time_limit_s = 0.0;  // iteration budget only: deterministic
       const PlannerResult r =
-          rrt_connect(checker.space(), checker, view(t.start), view(t.goal), ps, ws);
+          rrt_connect(checker.space(), checker, as_config(t.start), as_config(t.goal), ps, ws);
       checks[static_cast<std::size_t>(t.index)] = r.stats.search_collision_checks;
     }
     std::sort(checks.begin(), checks.end());

@@ -2,6 +2,7 @@
 // (chi-square tests with fixed seeds against analytic distributions or an independent sampler).
 
 #include "agp/model/config_space.hpp"
+#include "agp/core/types.hpp"
 
 #include <gtest/gtest.h>
 
@@ -23,9 +24,6 @@ const std::string kHuman =
     std::string(AGP_SOURCE_DIR) + "/data/human_gazebo/humanSubject01_48dof.urdf";
 const std::string kPanda = std::string(AGP_SOURCE_DIR) + "/data/panda/panda_spherized.urdf";
 
-ConfigView view(const VecX& v) {
-  return {v.data(), static_cast<std::size_t>(v.size())};
-}
 ConfigSpan span(VecX& v) {
   return {v.data(), static_cast<std::size_t>(v.size())};
 }
@@ -111,18 +109,19 @@ void check_metric(const Model& m, const Group& g, std::uint64_t seed) {
     cs.sample_uniform(rng, span(a));
     cs.sample_uniform(rng, span(b));
     cs.sample_uniform(rng, span(c));
-    const double dab = cs.distance(view(a), view(b));
-    EXPECT_NEAR(cs.distance(view(a), view(a)), 0.0, 1e-7);
-    EXPECT_DOUBLE_EQ(dab, cs.distance(view(b), view(a)));
-    EXPECT_LE(dab, cs.distance(view(a), view(c)) + cs.distance(view(c), view(b)) + 1e-12);
+    const double dab = cs.distance(as_config(a), as_config(b));
+    EXPECT_NEAR(cs.distance(as_config(a), as_config(a)), 0.0, 1e-7);
+    EXPECT_DOUBLE_EQ(dab, cs.distance(as_config(b), as_config(a)));
+    EXPECT_LE(dab, cs.distance(as_config(a), as_config(c)) +
+                       cs.distance(as_config(c), as_config(b)) + 1e-12);
     const double t = rng.uniform01();
-    cs.interpolate(view(a), view(b), t, span(mid));
-    EXPECT_NEAR(cs.distance(view(a), view(mid)), t * dab, 1e-9);
-    EXPECT_NEAR(cs.distance(view(mid), view(b)), (1 - t) * dab, 1e-9);
-    cs.interpolate(view(a), view(b), 0.0, span(mid));
-    EXPECT_NEAR(cs.distance(view(a), view(mid)), 0.0, 1e-7);
-    cs.interpolate(view(a), view(b), 1.0, span(mid));
-    EXPECT_NEAR(cs.distance(view(b), view(mid)), 0.0, 1e-7);
+    cs.interpolate(as_config(a), as_config(b), t, span(mid));
+    EXPECT_NEAR(cs.distance(as_config(a), as_config(mid)), t * dab, 1e-9);
+    EXPECT_NEAR(cs.distance(as_config(mid), as_config(b)), (1 - t) * dab, 1e-9);
+    cs.interpolate(as_config(a), as_config(b), 0.0, span(mid));
+    EXPECT_NEAR(cs.distance(as_config(a), as_config(mid)), 0.0, 1e-7);
+    cs.interpolate(as_config(a), as_config(b), 1.0, span(mid));
+    EXPECT_NEAR(cs.distance(as_config(b), as_config(mid)), 0.0, 1e-7);
   }
 }
 
@@ -145,13 +144,13 @@ TEST(ConfigSpace, DistanceValuesAndWeights) {
   const Quat r(Eigen::AngleAxisd(0.4, Vec3::UnitX()));
   b[1] = r.w();
   b[2] = r.x();
-  EXPECT_NEAR(cs.distance(view(a), view(b)), std::hypot(0.3, 0.4), 1e-12);
+  EXPECT_NEAR(cs.distance(as_config(a), as_config(b)), std::hypot(0.3, 0.4), 1e-12);
   // The quaternion's sign does not matter.
   VecX bn = b;
   for (int i = 1; i < 5; ++i) bn[i] = -b[i];
-  EXPECT_NEAR(cs.distance(view(a), view(bn)), std::hypot(0.3, 0.4), 1e-12);
+  EXPECT_NEAR(cs.distance(as_config(a), as_config(bn)), std::hypot(0.3, 0.4), 1e-12);
   cs.set_weights({4.0, 1.0, 1.0, 1.0, 1.0, 1.0});
-  EXPECT_NEAR(cs.distance(view(a), view(b)), std::hypot(0.6, 0.4), 1e-12);
+  EXPECT_NEAR(cs.distance(as_config(a), as_config(b)), std::hypot(0.6, 0.4), 1e-12);
   EXPECT_THROW(cs.set_weights({1.0}), Error);
   EXPECT_THROW(cs.set_weights({1.0, 0.0, 1.0, 1.0, 1.0, 1.0}), Error);
 }
@@ -169,8 +168,8 @@ TEST(ConfigSpace, ContinuousJointWraps) {
   VecX a(1), c(1), out(1);
   a[0] = 3.0;
   c[0] = -3.0;
-  EXPECT_NEAR(cs.distance(view(a), view(c)), 2 * kPi - 6.0, 1e-12);
-  cs.interpolate(view(a), view(c), 0.5, span(out));
+  EXPECT_NEAR(cs.distance(as_config(a), as_config(c)), 2 * kPi - 6.0, 1e-12);
+  cs.interpolate(as_config(a), as_config(c), 0.5, span(out));
   EXPECT_NEAR(std::remainder(out[0] - kPi, 2 * kPi), 0.0, 1e-12);  // through pi, not 0
   Rng rng(4);
   for (int i = 0; i < 100; ++i) {
@@ -192,8 +191,8 @@ TEST(ConfigSpace, UniformSamplesWithinLimits) {
   VecX q(cs.nq());
   for (int i = 0; i < 5000; ++i) {
     cs.sample_uniform(rng, span(q));
-    ASSERT_TRUE(cs.within_limits(view(q), 1e-9));
-    ASSERT_TRUE(cs.is_finite(view(q)));
+    ASSERT_TRUE(cs.within_limits(as_config(q), 1e-9));
+    ASSERT_TRUE(cs.is_finite(as_config(q)));
   }
 }
 
@@ -206,19 +205,19 @@ TEST(ConfigSpace, EnforceLimitsProjects) {
   for (int i = 0; i < 2000; ++i) {
     for (int c = 0; c < q.size(); ++c) q[c] = rng.uniform(-4, 4);
     cs.enforce_limits(span(q));
-    EXPECT_TRUE(cs.within_limits(view(q), 1e-9));
+    EXPECT_TRUE(cs.within_limits(as_config(q), 1e-9));
     p = q;
     cs.enforce_limits(span(p));  // idempotent
-    EXPECT_LT(cs.distance(view(p), view(q)), 1e-9);
+    EXPECT_LT(cs.distance(as_config(p), as_config(q)), 1e-9);
   }
   q.setZero();  // zero quaternion: identity
   cs.enforce_limits(span(q));
   EXPECT_DOUBLE_EQ(q[1], 1.0);
   VecX bad = VecX::Zero(cs.nq());
   bad[1] = 2.0;  // not unit
-  EXPECT_FALSE(cs.within_limits(view(bad)));
+  EXPECT_FALSE(cs.within_limits(as_config(bad)));
   bad[1] = std::numeric_limits<double>::quiet_NaN();
-  EXPECT_FALSE(cs.is_finite(view(bad)));
+  EXPECT_FALSE(cs.is_finite(as_config(bad)));
 }
 
 // ---------------------------------------------------------------- ball uniform sampling
@@ -363,7 +362,7 @@ TEST(GaussianSampling, RealJointScale) {
   const int n = 20000;
   VecX sum = VecX::Zero(7), sum2 = VecX::Zero(7), q(7);
   for (int s = 0; s < n; ++s) {
-    cs.sample_gaussian(rng, view(center), sigma, span(q));
+    cs.sample_gaussian(rng, as_config(center), sigma, span(q));
     sum += q - center;
     sum2 += (q - center).cwiseAbs2();
   }
@@ -388,7 +387,7 @@ TEST(GaussianSampling, BallAngleDistribution) {
   VecX q(4);
   double sum2 = 0.0;
   for (int s = 0; s < n; ++s) {
-    cs.sample_gaussian(rng, view(center), sigma, span(q));
+    cs.sample_gaussian(rng, as_config(center), sigma, span(q));
     const double x = quat_angle(Quat::Identity(), quat_at(q, 0)) / sigma;
     sum2 += x * x;
     const double F = std::erf(x / std::sqrt(2.0)) - std::sqrt(2.0 / kPi) * x * std::exp(-x * x / 2);
@@ -410,7 +409,7 @@ TEST(GaussianSampling, InfiniteSigmaIsUniform) {
   cs.sample_uniform(a, span(center));
   cs.sample_uniform(b, span(center));
   for (int i = 0; i < 100; ++i) {
-    cs.sample_gaussian(a, view(center), std::numeric_limits<double>::infinity(), span(qa));
+    cs.sample_gaussian(a, as_config(center), std::numeric_limits<double>::infinity(), span(qa));
     cs.sample_uniform(b, span(qb));
     EXPECT_EQ(qa, qb);
   }
@@ -425,8 +424,8 @@ TEST(GaussianSampling, StaysWithinLimitsNearABoundary) {
   for (int i = 0; i < 2000; ++i) {
     cs.sample_uniform(rng, span(center));
     center[0] = cs.coordinates()[0].upper;  // on a limit
-    cs.sample_gaussian(rng, view(center), 0.5, span(q));
-    ASSERT_TRUE(cs.within_limits(view(q), 1e-9));
+    cs.sample_gaussian(rng, as_config(center), 0.5, span(q));
+    ASSERT_TRUE(cs.within_limits(as_config(q), 1e-9));
   }
 }
 
@@ -437,8 +436,8 @@ TEST(GaussianSampling, ZeroSigmaReturnsCenter) {
   VecX center(g.nq), q(g.nq);
   Rng rng(17);
   cs.sample_uniform(rng, span(center));
-  cs.sample_gaussian(rng, view(center), 0.0, span(q));
-  EXPECT_LT(cs.distance(view(center), view(q)), 1e-12);
+  cs.sample_gaussian(rng, as_config(center), 0.0, span(q));
+  EXPECT_LT(cs.distance(as_config(center), as_config(q)), 1e-12);
 }
 
 }  // namespace

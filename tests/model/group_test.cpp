@@ -3,6 +3,7 @@
 // links move when the group configuration changes).
 
 #include "agp/model/group.hpp"
+#include "agp/core/types.hpp"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -23,9 +24,6 @@ const std::string kHuman =
     std::string(AGP_SOURCE_DIR) + "/data/human_gazebo/humanSubject01_48dof.urdf";
 const std::string kPanda = std::string(AGP_SOURCE_DIR) + "/data/panda/panda_spherized.urdf";
 
-ConfigView view(const VecX& v) {
-  return {v.data(), static_cast<std::size_t>(v.size())};
-}
 ConfigSpan span(VecX& v) {
   return {v.data(), static_cast<std::size_t>(v.size())};
 }
@@ -131,7 +129,7 @@ TEST(Group, FullRoundTripAndHeldPosture) {
   Rng rng(1);
   VecX qg(g.nq), back(g.nq), full(m.nq());
   cs.sample_uniform(rng, span(qg));
-  g.to_full(m, view(qg), full);
+  g.to_full(m, as_config(qg), full);
   g.from_full(m, full, span(back));
   EXPECT_EQ(qg, back);
   EXPECT_DOUBLE_EQ(full[m.joint(*m.find_joint("jLeftElbow_rotz")).q_index], -1.0);
@@ -146,10 +144,11 @@ TEST(Group, FullRoundTripAndHeldPosture) {
   }
   EXPECT_THROW(set_fixed_posture(m, g, {{"jRightHandCOM", {0.0}}}), Error);
   EXPECT_THROW(set_fixed_posture(m, g, {{"jRightHip", {1.0}}}), Error);
-  EXPECT_THROW(set_fixed_posture(m, g, {{"jRightHip", {0.9, 0.1, 0.2, 0.3}}}), Error);  // swing y > 0.26
+  EXPECT_THROW(set_fixed_posture(m, g, {{"jRightHip", {0.9, 0.1, 0.2, 0.3}}}),
+               Error);  // swing y > 0.26
   EXPECT_THROW(set_fixed_posture(m, g, {{"nope", {1.0}}}), Error);
   VecX wrong(3);
-  EXPECT_THROW(g.to_full(m, view(wrong), full), Error);
+  EXPECT_THROW(g.to_full(m, as_config(wrong), full), Error);
 }
 
 TEST(Group, MergedComponentPostureMatchesRevoluteModel) {
@@ -166,8 +165,8 @@ TEST(Group, MergedComponentPostureMatchesRevoluteModel) {
   Data db(mb), dr(mr);
   VecX zb = VecX::Zero(gb.nq);
   zb[1] = 1.0;  // identity quaternion for the shoulder ball
-  group_forward_kinematics(mb, gb, view(zb), db);
-  group_forward_kinematics(mr, gr, view(VecX::Zero(gr.nq).eval()), dr);
+  group_forward_kinematics(mb, gb, as_config(zb), db);
+  group_forward_kinematics(mr, gr, as_config(VecX::Zero(gr.nq).eval()), dr);
   const int kb = *mb.find_link("LeftHand");
   const int kr = *mr.find_link("LeftHand");
   EXPECT_TRUE(
@@ -186,8 +185,8 @@ TEST(Group, MovingLinksAreExactlyThoseThatMove) {
     for (int s = 0; s < 20; ++s) {
       cs.sample_uniform(rng, span(qa));
       cs.sample_uniform(rng, span(qb));
-      group_forward_kinematics(*m, g, view(qa), a);
-      group_forward_kinematics(*m, g, view(qb), b);
+      group_forward_kinematics(*m, g, as_config(qa), a);
+      group_forward_kinematics(*m, g, as_config(qb), b);
       for (int k = 0; k < m->num_links(); ++k)
         if (!a.X_WL[static_cast<std::size_t>(k)].isApprox(b.X_WL[static_cast<std::size_t>(k)],
                                                           1e-12))
@@ -211,7 +210,7 @@ TEST(Group, EndEffectorToolFrame) {
   set_end_effector(m, g, "RightHand", X_LT, "palm");
   EXPECT_EQ(g.end_effector.name, "palm");
   Data d(m);
-  const Iso3 X = end_effector_pose(m, g, view(VecX::Zero(g.nq).eval()), d);
+  const Iso3 X = end_effector_pose(m, g, as_config(VecX::Zero(g.nq).eval()), d);
   EXPECT_TRUE(X.isApprox(d.X_WL[static_cast<std::size_t>(*m.find_link("RightHand"))] * X_LT));
   EXPECT_THROW(set_end_effector(m, g, "Tail"), Error);
 }

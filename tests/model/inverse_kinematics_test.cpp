@@ -2,6 +2,7 @@
 // must reach them (fixed seeds) and the answer is verified by an independent FK call.
 
 #include "agp/model/inverse_kinematics.hpp"
+#include "agp/core/types.hpp"
 
 #include <gtest/gtest.h>
 
@@ -19,9 +20,6 @@ const std::string kHuman =
     std::string(AGP_SOURCE_DIR) + "/data/human_gazebo/humanSubject01_48dof.urdf";
 const std::string kPanda = std::string(AGP_SOURCE_DIR) + "/data/panda/panda_spherized.urdf";
 
-ConfigView view(const VecX& v) {
-  return {v.data(), static_cast<std::size_t>(v.size())};
-}
 ConfigSpan span(VecX& v) {
   return {v.data(), static_cast<std::size_t>(v.size())};
 }
@@ -41,15 +39,15 @@ Outcome run(const Model& m, const Group& g, const IkSettings& s, int targets, st
   Outcome out;
   for (int t = 0; t < targets; ++t) {
     cs.sample_uniform(rng, span(truth));
-    const Iso3 target = end_effector_pose(m, g, view(truth), d);
+    const Iso3 target = end_effector_pose(m, g, as_config(truth), d);
     // Start from the neutral group configuration.
     g.from_full(m, m.neutral(), span(q));
     const IkResult r = solve_ik(m, g, cs, target, s, rng, span(q), d);
     ++out.total;
     out.iterations += r.iterations;
     out.attempts += r.attempts;
-    EXPECT_TRUE(cs.within_limits(view(q), 1e-9));
-    const Iso3 X = end_effector_pose(m, g, view(q), check);
+    EXPECT_TRUE(cs.within_limits(as_config(q), 1e-9));
+    const Iso3 X = end_effector_pose(m, g, as_config(q), check);
     const double pos = (X.translation() - target.translation()).norm();
     const double rot = Eigen::AngleAxisd(Mat3(X.linear() * target.linear().transpose())).angle();
     EXPECT_NEAR(pos, r.position_error, 1e-9);
@@ -117,7 +115,7 @@ TEST(InverseKinematics, UnreachableTargetReportsFailure) {
   EXPECT_FALSE(r.converged);
   EXPECT_GT(r.position_error, 3.0);
   EXPECT_EQ(r.attempts, 4);
-  EXPECT_TRUE(cs.within_limits(view(q)));
+  EXPECT_TRUE(cs.within_limits(as_config(q)));
 }
 
 TEST(InverseKinematics, BadInputThrows) {

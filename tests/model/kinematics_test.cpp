@@ -4,6 +4,7 @@
 // model must give the same body pose. The Jacobian is checked against finite differences.
 
 #include "agp/model/kinematics.hpp"
+#include "agp/core/types.hpp"
 
 #include <gtest/gtest.h>
 #include <urdf_parser/urdf_parser.h>
@@ -27,9 +28,6 @@ const std::string kHuman =
     std::string(AGP_SOURCE_DIR) + "/data/human_gazebo/humanSubject01_48dof.urdf";
 const std::string kPanda = std::string(AGP_SOURCE_DIR) + "/data/panda/panda_spherized.urdf";
 
-ConfigView view(const VecX& v) {
-  return {v.data(), static_cast<std::size_t>(v.size())};
-}
 ConfigSpan span(VecX& v) {
   return {v.data(), static_cast<std::size_t>(v.size())};
 }
@@ -79,7 +77,7 @@ TEST(Kinematics, HandComputedChain) {
   VecX q(6);
   // j1 = pi/2 about z, j2 = 0.5 along x, j3 = pi/2 about x (quaternion w x y z).
   q << kPi / 2, 0.5, std::cos(kPi / 4), std::sin(kPi / 4), 0, 0;
-  forward_kinematics(m, view(q), d);
+  forward_kinematics(m, as_config(q), d);
   // l1: at (0,0,1), rotated pi/2 about z.
   EXPECT_TRUE(d.X_WL[1].translation().isApprox(Vec3(0, 0, 1)));
   EXPECT_TRUE(d.X_WL[1].linear().isApprox(rot_z(kPi / 2).linear()));
@@ -94,7 +92,7 @@ TEST(Kinematics, HandComputedChain) {
   // l4: l3 + R3 (0, 0.5, 0); R3 maps y to Rz(pi) z = z, so (-0.5, 1, 2.5).
   EXPECT_TRUE(d.X_WL[4].translation().isApprox(Vec3(-0.5, 1, 2.5)));
   // X_PL is origin * motion.
-  EXPECT_TRUE(d.X_PL[2].isApprox(m.joint(2).X_PJ * joint_transform(m.joint(2), view(q))));
+  EXPECT_TRUE(d.X_PL[2].isApprox(m.joint(2).X_PJ * joint_transform(m.joint(2), as_config(q))));
 }
 
 TEST(Kinematics, BasePoseMovesEverything) {
@@ -104,8 +102,8 @@ TEST(Kinematics, BasePoseMovesEverything) {
   Data d0(m0), d(m);
   VecX q = m0.neutral();
   q[0] = 0.7;
-  forward_kinematics(m0, view(q), d0);
-  forward_kinematics(m, view(q), d);
+  forward_kinematics(m0, as_config(q), d0);
+  forward_kinematics(m, as_config(q), d);
   for (int k = 0; k < m.num_links(); ++k)
     EXPECT_TRUE(
         d.X_WL[static_cast<std::size_t>(k)].isApprox(X_WB * d0.X_WL[static_cast<std::size_t>(k)]));
@@ -115,7 +113,7 @@ TEST(Kinematics, WrongSizeThrows) {
   const Model m = small_chain();
   Data d(m);
   VecX q(3);
-  EXPECT_THROW(forward_kinematics(m, view(q), d), Error);
+  EXPECT_THROW(forward_kinematics(m, as_config(q), d), Error);
 }
 
 // ---------------------------------------------------------------- naive urdfdom oracle
@@ -192,7 +190,7 @@ void check_against_urdfdom(const std::string& path, int samples) {
   for (int s = 0; s < samples; ++s) {
     const auto values = random_values(*um, rng);
     const VecX q = config_of(m, values);
-    forward_kinematics(m, view(q), d);
+    forward_kinematics(m, as_config(q), d);
     expect_same_poses(m, d, naive_fk(*um, values), compared);
   }
   EXPECT_EQ(compared, samples * m.num_links());
@@ -220,13 +218,13 @@ TEST(Kinematics, HumanBallFormMatchesRevoluteForm) {
     const auto values = random_values(*um, rng);
     const VecX qr = config_of(rev, values);
     VecX qb(ball.nq());
-    revolute_to_ball(rev, view(qr), ball, span(qb));
-    forward_kinematics(ball, view(qb), d);
+    revolute_to_ball(rev, as_config(qr), ball, span(qb));
+    forward_kinematics(ball, as_config(qb), d);
     expect_same_poses(ball, d, naive_fk(*um, values), compared);
     // And back: ball_to_revolute gives angles (maybe the other Euler solution) with the same FK.
     VecX qr2 = rev.neutral();
-    ball_to_revolute(ball, view(qb), rev, span(qr2));
-    forward_kinematics(rev, view(qr2), dr);
+    ball_to_revolute(ball, as_config(qb), rev, span(qr2));
+    forward_kinematics(rev, as_config(qr2), dr);
     for (int k = 0; k < ball.num_links(); ++k) {
       const int kr = *rev.find_link(ball.link(k).name);
       EXPECT_TRUE(dr.X_WL[static_cast<std::size_t>(kr)].isApprox(
@@ -267,12 +265,12 @@ TEST(Kinematics, BallSamplesConvertExactly) {
   int compared = 0;
   for (int s = 0; s < 100; ++s) {
     cs.sample_uniform(rng, span(qg));
-    all.to_full(ball, view(qg), qb);
-    ball_to_revolute(ball, view(qb), rev, span(qr));
+    all.to_full(ball, as_config(qg), qb);
+    ball_to_revolute(ball, as_config(qb), rev, span(qr));
     std::map<std::string, double> values;
     for (const Joint& j : rev.joints())
       if (j.nq == 1) values[j.name] = qr[j.q_index];
-    forward_kinematics(ball, view(qb), d);
+    forward_kinematics(ball, as_config(qb), d);
     expect_same_poses(ball, d, naive_fk(*um, values), compared);
   }
   EXPECT_GT(compared, 0);
@@ -288,12 +286,13 @@ TEST(Kinematics, SubsetUpdateEqualsFullSweep) {
   Rng rng(3);
   const ConfigSpace cs(m, g);
   VecX qg(g.nq);
-  group_forward_kinematics(m, g, view(VecX::Zero(g.nq)), part);  // statics for the held posture
+  group_forward_kinematics(m, g, as_config(VecX::Zero(g.nq)),
+                           part);  // statics for the held posture
   for (int s = 0; s < 50; ++s) {
     cs.sample_uniform(rng, span(qg));
-    group_forward_kinematics(m, g, view(qg), full);
-    g.to_full(m, view(qg), part.q_full);
-    forward_kinematics(m, moving, view(part.q_full), part);
+    group_forward_kinematics(m, g, as_config(qg), full);
+    g.to_full(m, as_config(qg), part.q_full);
+    forward_kinematics(m, moving, as_config(part.q_full), part);
     for (int k = 0; k < m.num_links(); ++k)
       EXPECT_TRUE(full.X_WL[static_cast<std::size_t>(k)].isApprox(
           part.X_WL[static_cast<std::size_t>(k)], 1e-14));
@@ -309,14 +308,14 @@ void check_jacobian(const Model& m, const Group& g, std::uint64_t seed) {
   const double h = 1e-6;
   for (int s = 0; s < 20; ++s) {
     cs.sample_uniform(rng, span(q));
-    const Iso3 X = end_effector_pose(m, g, view(q), d);
+    const Iso3 X = end_effector_pose(m, g, as_config(q), d);
     end_effector_jacobian(m, g, d, J);
     for (int c = 0; c < g.nv; ++c) {
       VecX delta = VecX::Zero(g.nv);
       delta[c] = h;
       qh = q;
       cs.integrate(span(qh), std::span<const double>(delta.data(), static_cast<std::size_t>(g.nv)));
-      const Iso3 Xh = end_effector_pose(m, g, view(qh), d);
+      const Iso3 Xh = end_effector_pose(m, g, as_config(qh), d);
       const Vec3 v = (Xh.translation() - X.translation()) / h;
       const Eigen::AngleAxisd aa(Mat3(Xh.linear() * X.linear().transpose()));
       const Vec3 w = aa.angle() * aa.axis() / h;
@@ -353,7 +352,7 @@ TEST(Kinematics, JacobianZeroForJointsOffThePath) {
   Group g = make_group(m, "arms", names);
   set_end_effector(m, g, "RightHand");
   Data d(m);
-  end_effector_pose(m, g, view(VecX::Zero(g.nq)), d);
+  end_effector_pose(m, g, as_config(VecX::Zero(g.nq)), d);
   Jacobian6X J(6, g.nv);
   end_effector_jacobian(m, g, d, J);
   for (std::size_t i = 0; i < g.joints.size(); ++i) {

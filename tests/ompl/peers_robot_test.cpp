@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "agp/collision/collision_checker.hpp"
+#include "agp/core/types.hpp"
 #include "agp/io/scenario.hpp"
 #include "agp/model/config_space.hpp"
 #include "ompl/agp_ompl/ompl_peers.hpp"
@@ -32,10 +33,6 @@ namespace {
 // gives the same answers. The assertions are on success and validity, never on time.
 constexpr double kTimeLimit = 20.0;
 constexpr std::uint64_t kIterations = 100000;
-
-ConfigView view(const VecX& v) {
-  return ConfigView(v.data(), static_cast<std::size_t>(v.size()));
-}
 
 struct RobotWorld {
   explicit RobotWorld(const std::string& scenario_file)
@@ -125,18 +122,18 @@ std::unique_ptr<RobotWorld> PandaPeers::world_;
 TEST_F(PandaPeers, EachPeerSolvesABookshelfTaskOnOurChecker) {
   RobotWorld& w = *world_;
   const Task task = w.task(0);
-  ASSERT_TRUE(w.checker.is_valid(view(task.start)));
-  ASSERT_TRUE(w.checker.is_valid(view(task.goal)));
-  ASSERT_FALSE(w.checker.is_motion_valid(view(task.start), view(task.goal)))
+  ASSERT_TRUE(w.checker.is_valid(as_config(task.start)));
+  ASSERT_TRUE(w.checker.is_valid(as_config(task.goal)));
+  ASSERT_FALSE(w.checker.is_motion_valid(as_config(task.start), as_config(task.goal)))
       << "the task must need a search";
   for (OmplPeer kind : {OmplPeer::kRRTConnect, OmplPeer::kLightning, OmplPeer::kThunder}) {
     SCOPED_TRACE(std::string(to_string(kind)));
     OmplPlannerPeer peer(kind, w.space, w.checker, robot_settings());
     const CollisionCounters before = w.checker.counters();
-    const OmplPeerResult r = peer.solve(view(task.start), view(task.goal));
+    const OmplPeerResult r = peer.solve(as_config(task.start), as_config(task.goal));
     const CollisionCounters after = w.checker.counters();
     ASSERT_EQ(r.status, PlanStatus::kSolved) << r.message;
-    expect_endpoints(r, view(task.start), view(task.goal));
+    expect_endpoints(r, as_config(task.start), as_config(task.goal));
     expect_valid_path(w.space, w.checker, r);
     RecordProperty(std::string(to_string(kind)) + "_fine_valid", r.fine_valid ? 1 : 0);
     // Our checker did the work: its counters moved, and for the single-threaded RRTConnect by
@@ -179,10 +176,10 @@ TEST_F(PandaPeers, StartOrGoalInCollisionAnswersAtOnce) {
   for (OmplPeer kind : {OmplPeer::kRRTConnect, OmplPeer::kLightning, OmplPeer::kThunder}) {
     SCOPED_TRACE(std::string(to_string(kind)));
     OmplPlannerPeer peer(kind, w.space, w.checker, robot_settings());
-    const OmplPeerResult rs = peer.solve(bad, view(task.goal));
+    const OmplPeerResult rs = peer.solve(bad, as_config(task.goal));
     EXPECT_EQ(rs.status, PlanStatus::kInvalidStart);
     EXPECT_EQ(rs.ompl_state_checks + rs.ompl_motion_checks, 0u);
-    const OmplPeerResult rg = peer.solve(view(task.start), bad);
+    const OmplPeerResult rg = peer.solve(as_config(task.start), bad);
     EXPECT_EQ(rg.status, PlanStatus::kInvalidGoal);
     EXPECT_EQ(rg.checks.config_checks, 2u);        // start, then goal
     EXPECT_EQ(rs.iterations + rg.iterations, 0u);  // answered before any search
@@ -201,10 +198,10 @@ TEST_F(PandaPeers, ExperiencePeersLearnAlongASequence) {
     const int n = 4;
     for (int i = 0; i < n; ++i) {
       const Task task = w.task(i);
-      const OmplPeerResult r = peer.solve(view(task.start), view(task.goal));
+      const OmplPeerResult r = peer.solve(as_config(task.start), as_config(task.goal));
       if (r.status != PlanStatus::kSolved) continue;
       ++solved;
-      expect_endpoints(r, view(task.start), view(task.goal));
+      expect_endpoints(r, as_config(task.start), as_config(task.goal));
       SCOPED_TRACE("task " + std::to_string(i));
       expect_valid_path(w.space, w.checker, r);
       EXPECT_GE(r.experience_size, previous);
@@ -221,7 +218,7 @@ TEST_F(PandaPeers, ExperiencePeersLearnAlongASequence) {
     if (kind == OmplPeer::kLightning) {
       peer.set_experience_mode(OmplExperienceMode::kRecallOnly);
       const Task task = w.task(0);
-      const OmplPeerResult r = peer.solve(view(task.start), view(task.goal));
+      const OmplPeerResult r = peer.solve(as_config(task.start), as_config(task.goal));
       ASSERT_EQ(r.status, PlanStatus::kSolved) << r.message;
       EXPECT_TRUE(r.from_recall);
       expect_valid_path(w.space, w.checker, r);
@@ -239,9 +236,9 @@ TEST(HumanoidBallPeers, RRTConnectAndLightningSolveWithABallShoulder) {
   for (OmplPeer kind : {OmplPeer::kRRTConnect, OmplPeer::kLightning}) {
     SCOPED_TRACE(std::string(to_string(kind)));
     OmplPlannerPeer peer(kind, w.space, w.checker, robot_settings());
-    const OmplPeerResult r = peer.solve(view(task.start), view(task.goal));
+    const OmplPeerResult r = peer.solve(as_config(task.start), as_config(task.goal));
     ASSERT_EQ(r.status, PlanStatus::kSolved) << r.message;
-    expect_endpoints(r, view(task.start), view(task.goal));
+    expect_endpoints(r, as_config(task.start), as_config(task.goal));
     // Every waypoint within the swing-twist limits and collision-free, edges too.
     expect_valid_path(w.space, w.checker, r);
     for (std::size_t i = 0; i < r.num_waypoints(); ++i) {
