@@ -83,6 +83,25 @@ struct ArmFixture : ::testing::Test {
   ConfigSpace space{model, group};
   ModelSignature signature = model_signature(model, group);
 
+  // The database holds exactly `written`, in order, every field bit for bit.
+  static void expect_stored(const std::vector<TaskRecord>& written, const TaskDatabase& db) {
+    ASSERT_EQ(db.size(), written.size());
+    for (std::size_t i = 0; i < written.size(); ++i) {
+      const TaskRecord& a = written[i];
+      const TaskRecord& b = db.index().record(i);
+      EXPECT_EQ(a.id, b.id) << i;
+      EXPECT_EQ(a.c_init, b.c_init) << i;  // exact
+      EXPECT_EQ(a.c_goal, b.c_goal) << i;
+      EXPECT_EQ(a.attractors, b.attractors) << i;
+      EXPECT_EQ(a.obstacles, b.obstacles) << i;
+      EXPECT_EQ(a.scenario, b.scenario) << i;
+      EXPECT_EQ(a.source, b.source) << i;
+      EXPECT_EQ(a.example_id, b.example_id) << i;
+      EXPECT_EQ(a.validation_insertions, b.validation_insertions) << i;
+      EXPECT_EQ(a.created_at, b.created_at) << i;
+    }
+  }
+
   // A database of three tasks whose next inserts SQLite aborts mid-transaction (a trigger).
   void three_tasks_then_failing_inserts(const std::string& file, Rng& rng) const {
     {
@@ -236,22 +255,10 @@ TEST_F(TaskDatabaseTest, RoundTripKeepsEveryFieldBitForBit) {
   EXPECT_EQ(raw_query(file, "SELECT count(*) FROM tasks"), "6");
 
   TaskDatabase db(file, space, signature);
-  ASSERT_EQ(db.size(), written.size());
+  expect_stored(written, db);
   for (std::size_t i = 0; i < written.size(); ++i) {
-    const TaskRecord& a = written[i];
-    const TaskRecord& b = db.index().record(i);
-    EXPECT_EQ(a.id, b.id);
-    EXPECT_EQ(a.c_init, b.c_init);  // exact
-    EXPECT_EQ(a.c_goal, b.c_goal);
-    EXPECT_EQ(a.attractors, b.attractors);
-    EXPECT_EQ(a.num_attractors(), static_cast<int>(i));
-    EXPECT_EQ(a.obstacles, b.obstacles);
-    EXPECT_EQ(a.scenario, b.scenario);
-    EXPECT_EQ(a.source, b.source);
-    EXPECT_EQ(a.example_id, b.example_id);
-    EXPECT_EQ(a.validation_insertions, b.validation_insertions);
-    EXPECT_EQ(a.created_at, b.created_at);
-    EXPECT_EQ(b.created_at.size(), 24u);  // 2024-01-02T03:04:05.678Z
+    EXPECT_EQ(written[i].num_attractors(), static_cast<int>(i));
+    EXPECT_EQ(db.index().record(i).created_at.size(), 24u);  // 2024-01-02T03:04:05.678Z
   }
   // Same answers from the reopened database.
   const TaskRecord& t = written[3];
@@ -428,16 +435,7 @@ TEST_F(TaskDatabaseTest, WriteBehindCommitsEveryRowInOrder) {
   }
   EXPECT_EQ(raw_query(file, "SELECT count(*) FROM tasks"), "45");
   TaskDatabase db(file, space, signature);
-  ASSERT_EQ(db.size(), written.size());
-  for (std::size_t i = 0; i < written.size(); ++i) {
-    const TaskRecord& a = written[i];
-    const TaskRecord& b = db.index().record(i);
-    EXPECT_EQ(a.id, b.id);
-    EXPECT_EQ(a.c_init, b.c_init);
-    EXPECT_EQ(a.attractors, b.attractors);
-    EXPECT_EQ(a.obstacles, b.obstacles);
-    EXPECT_EQ(a.created_at, b.created_at);
-  }
+  expect_stored(written, db);
   EXPECT_EQ(TaskDatabase(":memory:", space, signature).background_write_s(), 0.0);
 }
 
