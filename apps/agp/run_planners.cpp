@@ -81,8 +81,14 @@ AgpSettings agp_settings_for(const Scenario& scenario, const PlannerOptions& o,
     }
   }
   for (const std::string& kv : o.agp_settings) apply_agp_setting(kv, settings, db_options);
-  settings.validate();
-  db_options.frames.validate();
+  try {
+    settings.validate();
+    db_options.frames.validate();
+  } catch (const Error& e) {
+    // A value of the right type but out of range: say where the settings came from.
+    AGP_THROW("AGP settings of scenario '" << scenario.source
+                                           << "' (agp: map) and --agp: " << e.what());
+  }
   return settings;
 }
 
