@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <iostream>
 #include <sstream>
+#include <string>
 
 #include "agp/collision/collision_checker.hpp"
 #include "agp/core/error.hpp"
@@ -95,6 +96,7 @@ int run_bench(const BenchOptions& o) {
   run.command = o.command;
   run.planners = names;
   const bool tty = !o.quiet && isatty(fileno(stderr));
+  std::string finish_errors;
 
   for (const auto& name : names) {
     CollisionChecker checker(scenario.model, scenario.group, scenario.collision,
@@ -139,7 +141,12 @@ int run_bench(const BenchOptions& o) {
                   << q.message << "\n";
       progress(name, i + 1, n, tty);
     }
-    run.background_write_s[name] = planner->finish();
+    try {
+      run.background_write_s[name] = planner->finish();
+    } catch (const Error& e) {
+      // The tasks were planned and are measured: write the results, then fail.
+      finish_errors += name + ": " + e.what() + "\n";
+    }
   }
   write_bench_outputs(run, o.out);
   const auto sums = summarize(run);
@@ -150,6 +157,8 @@ int run_bench(const BenchOptions& o) {
                 s.solved, s.tasks, s.total_time_s, s.median_ms, s.p99_ms, s.max_ms,
                 s.mean_collision_checks, static_cast<unsigned long long>(s.db_entries));
   std::printf("results in %s\n", o.out.c_str());
+  AGP_DEMAND(finish_errors.empty(), "after the last task (results written to " << o.out << "):\n"
+                                                                               << finish_errors);
   return 0;
 }
 
