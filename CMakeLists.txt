@@ -64,6 +64,9 @@ target_compile_features(agp PUBLIC cxx_std_20)
 set_target_properties(agp PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME agp
   VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
 agp_set_warnings(agp)
+# The nearest-neighbour block scan must perform the scalar metric's IEEE operations exactly
+# (no FMA contraction under its AVX-512 target): same tree, same path on every CPU.
+set_source_files_properties(src/planning/nearest_scan.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 if(AGP_NATIVE)
   target_compile_options(agp PRIVATE -march=native)
 endif()

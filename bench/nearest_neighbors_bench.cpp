@@ -160,6 +160,9 @@ AGP_NN_BENCH(BM_Linear_HumanoidArm9_Uniform, 1, false,
              agp::LinearNearest<JointMetric>(make_layout(1).metric));
 AGP_NN_BENCH(BM_KdTree_HumanoidArm9_Uniform, 1, false,
              agp::KdTreeNearest<JointMetric>(make_layout(1).metric));
+AGP_NN_BENCH(BM_Block_Panda7_Uniform, 0, false, agp::BlockNearest(make_layout(0).metric));
+AGP_NN_BENCH(BM_Block_Panda7_NearTree, 0, true, agp::BlockNearest(make_layout(0).metric));
+AGP_NN_BENCH(BM_Block_HumanoidArm9_Uniform, 1, false, agp::BlockNearest(make_layout(1).metric));
 BENCHMARK_CAPTURE(BM_KdTreeInsert, Panda7, 0)->Apply(sizes);
 BENCHMARK_CAPTURE(BM_KdTreeInsert, HumanoidArm9, 1)->Apply(sizes);
 

@@ -2,7 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <vector>
 
 #include "agp/core/random.hpp"
@@ -107,6 +109,101 @@ TEST(NearestNeighbors, JointMetricWithBallJoints) {
     const double bound = expected * 0.5;
     EXPECT_GT(m.distance_squared(a.data(), b.data(), bound), bound);
   }
+}
+
+// A tree over a mixed layout, real, continuous, ball (4), real, real, with weights that are
+// not all 1, and with clustered nodes (RRT-like steps) so that many distances are close.
+Tree mixed_tree(int n, Rng& rng) {
+  auto random_config = [&](std::vector<double>& q) {
+    for (std::size_t i : {0u, 1u, 6u, 7u}) q[i] = rng.uniform(-3.0, 3.0);
+    Vec4 quat(rng.normal(), rng.normal(), rng.normal(), rng.normal());
+    quat.normalize();
+    for (int i = 0; i < 4; ++i) q[static_cast<std::size_t>(2 + i)] = quat[i];
+  };
+  std::vector<double> q(8);
+  random_config(q);
+  Tree tree;
+  tree.reset(q);
+  for (int i = 1; i < n; ++i) {
+    random_config(q);
+    if (i % 3 == 0) {  // a near copy of an existing node: close distances, some exact ties
+      const ConfigView p = tree.config(static_cast<NodeIndex>(rng.uniform_index(tree.size())));
+      q.assign(p.begin(), p.end());
+      if (i % 6 == 0) q[0] += 1e-9;
+    }
+    tree.add(q, static_cast<NodeIndex>(rng.uniform_index(tree.size())));
+  }
+  return tree;
+}
+
+// BlockNearest must answer exactly as LinearNearest (same node, same distance bits) on every
+// instruction set the CPU has, with and without wrapped and quaternion terms, dead nodes and a
+// tree that grows between queries (the mirror follows the arena).
+TEST(NearestNeighbors, BlockScanIsBitIdenticalToTheLinearScan) {
+  const JointMetric real_only({2.0, 0.7, 0.0, 1.0, 1.0, 0.3, 1.5, 0.5});
+  const JointMetric mixed({2.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.5, 0.5}, {{2, 3.0}}, {{1, 0.7}});
+  for (const JointMetric* metric : {&real_only, &mixed}) {
+    for (int n : {1, 7, 8, 9, 100, 1500}) {
+      Rng rng(11 + static_cast<std::uint64_t>(n));
+      Tree tree = mixed_tree(n, rng);
+      for (NodeIndex i = 1; i < tree.size(); i += 5) tree.prune(i);
+      LinearNearest<JointMetric> linear(*metric);
+      BlockNearest block(*metric);
+      std::vector<double> q(8);
+      for (int k = 0; k < 200; ++k) {
+        if (k % 4 == 0) {  // query on an existing node: distance 0 and ties
+          const ConfigView p = tree.config(static_cast<NodeIndex>(rng.uniform_index(tree.size())));
+          q.assign(p.begin(), p.end());
+        } else {
+          for (double& v : q) v = rng.uniform(-3.0, 3.0);
+        }
+        const Neighbor a = linear.nearest(tree, q);
+        const Neighbor b = block.nearest(tree, q);
+        ASSERT_EQ(b.index, a.index) << "n " << n << " query " << k;
+        ASSERT_EQ(std::bit_cast<std::uint64_t>(b.distance_squared),
+                  std::bit_cast<std::uint64_t>(a.distance_squared))
+            << "n " << n << " query " << k;
+        if (k % 50 == 49) tree.add(q, 0);  // grows between queries
+      }
+      Tree smaller = mixed_tree(3, rng);  // a reset to a smaller tree is re-read
+      EXPECT_EQ(block.nearest(smaller, q).index, linear.nearest(smaller, q).index);
+    }
+  }
+}
+
+// Each instruction-set build of the block kernel against a scalar evaluation of the same sums.
+TEST(NearestNeighbors, BlockKernelIsTheSameOnEveryInstructionSet) {
+  constexpr std::size_t kReal = 5, kBlocks = 3, kL = nearest_detail::kBlockLanes;
+  Rng rng(5);
+  std::vector<double> blocks(kBlocks * kReal * kL), q(kReal), w(kReal);
+  for (double& v : blocks) v = rng.uniform(-3.0, 3.0);
+  for (std::size_t k = 0; k < kReal; ++k) {
+    q[k] = rng.uniform(-3.0, 3.0);
+    w[k] = rng.uniform(0.1, 2.0);
+  }
+  std::vector<double> expected(kBlocks * kL);
+  for (std::size_t i = 0; i < expected.size(); ++i) {
+    double s = 0.0;
+    for (std::size_t k = 0; k < kReal; ++k) {
+      const double d = q[k] - blocks[((i / kL) * kReal + k) * kL + i % kL];
+      s += w[k] * d * d;
+    }
+    expected[i] = s;
+  }
+  using nearest_detail::ScanIsa;
+  int tested = 0;
+  for (ScanIsa isa : {ScanIsa::kBase, ScanIsa::kAvx, ScanIsa::kAvx512}) {
+    if (!nearest_detail::scan_isa_available(isa)) continue;
+    ++tested;
+    std::vector<double> out(expected.size(), -1.0);
+    nearest_detail::block_distances(isa, blocks.data(), kBlocks, kReal, q.data(), w.data(),
+                                    out.data());
+    for (std::size_t i = 0; i < out.size(); ++i) {
+      ASSERT_EQ(std::bit_cast<std::uint64_t>(out[i]), std::bit_cast<std::uint64_t>(expected[i]))
+          << nearest_detail::scan_isa_name(isa) << " node " << i;
+    }
+  }
+  EXPECT_GE(tested, 1);
 }
 
 }  // namespace

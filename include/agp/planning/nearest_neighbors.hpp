@@ -1,7 +1,7 @@
 #pragma once
 // Nearest-neighbour search over a flat arena Tree (agp/planning/tree.hpp).
 //
-// Two structures with the same interface, compared in bench/nearest_neighbors_bench.cpp:
+// Three structures with the same interface, compared in bench/nearest_neighbors_bench.cpp:
 //   LinearNearest   brute-force scan of the contiguous arena with the squared weighted distance
 //                   (early exit before the costly ball-joint terms once the partial sum exceeds
 //                   the best so far);
@@ -9,7 +9,9 @@
 //                   coordinates; ball-joint quaternion coordinates are never split on (their
 //                   geodesic distance is not bounded below by a coordinate difference of one
 //                   representative, because q and -q are the same rotation), so they only
-//                   enter at the leaves.
+//                   enter at the leaves;
+//   BlockNearest    LinearNearest for JointMetric over a structure-of-arrays mirror of the
+//                   arena, eight nodes per vector operation, bit-identical answers.
 // The planners use DefaultNearest; docs/planning.md gives the measurement behind the choice.
 //
 // A metric returns the SQUARED distance (no sqrt per node) and may stop early: when the result
@@ -22,6 +24,7 @@
 #include <limits>
 #include <numbers>
 #include <type_traits>
+#include <utility>
 #include <vector>
 
 #include "agp/core/types.hpp"
@@ -300,8 +303,126 @@ class KdTreeNearest {
   mutable std::vector<Pending> stack_;
 };
 
-// The structure the planners use (see docs/planning.md for the measurement).
+namespace nearest_detail {
+
+inline constexpr std::size_t kBlockLanes = 8;
+enum class ScanIsa : std::uint8_t { kBase, kAvx, kAvx512 };  // ordered: each implies the last
+
+// out[8 b + l] = sum_k w[k] (q[k] - x)^2, x = blocks[(b num_real + k) 8 + l], the sum in k
+// order (src/planning/nearest_scan.cpp): JointMetric's real part, bit for bit, on every ISA.
+void block_distances(const double* blocks, std::size_t num_blocks, std::size_t num_real,
+                     const double* q, const double* w, double* out);
+// The same with a chosen instruction set (tests compare them); demands scan_isa_available().
+void block_distances(ScanIsa isa, const double* blocks, std::size_t num_blocks,
+                     std::size_t num_real, const double* q, const double* w, double* out);
+ScanIsa best_scan_isa();
+bool scan_isa_available(ScanIsa isa);
+const char* scan_isa_name(ScanIsa isa);
+
+}  // namespace nearest_detail
+
+// LinearNearest for JointMetric with the arena's real coordinates mirrored in blocks of eight
+// nodes (structure of arrays, as VAMP lays out spheres), scanned eight nodes per vector
+// operation (AVX-512F, AVX or SSE2, chosen at run time). The wrapped and quaternion terms are
+// added, through JointMetric itself, only for nodes whose real part beats the best so far. Same
+// answer as LinearNearest<JointMetric>, bit for bit (same operations in the same order, same
+// tie rule: the lowest index). The mirror follows the arena: insert() or nearest() appends the
+// nodes added since (trees only grow; a tree smaller than the mirror was reset and is re-read).
+class BlockNearest {
+ public:
+  using Metric = JointMetric;
+  BlockNearest() = default;
+  explicit BlockNearest(JointMetric metric) { set_metric(std::move(metric)); }
+
+  void set_metric(JointMetric metric) {
+    metric_ = std::move(metric);
+    real_.clear();
+    w_real_.clear();
+    const std::vector<double>& w = metric_.weights();
+    for (std::size_t d = 0; d < w.size(); ++d) {
+      if (w[d] > 0.0) {  // zero weights add +0 to the scalar sum: leaving them out changes no bit
+        real_.push_back(d);
+        w_real_.push_back(w[d]);
+      }
+    }
+    q_real_.assign(real_.size(), 0.0);
+    has_rest_ = !metric_.balls().empty() || !metric_.continuous().empty();
+    clear();
+  }
+  const JointMetric& metric() const { return metric_; }
+  void clear() {
+    blocks_.clear();
+    count_ = 0;
+  }
+  void insert(const Tree& tree, NodeIndex /*node*/) { sync(tree); }
+
+  // Nearest alive node to q (ties: the lowest index). index == kNoParent if none is alive.
+  Neighbor nearest(const Tree& tree, ConfigView q) const {
+    sync(tree);
+    const std::size_t n = tree.size();
+    const std::size_t num_blocks =
+        (n + nearest_detail::kBlockLanes - 1) / nearest_detail::kBlockLanes;
+    if (dist_.size() < num_blocks * nearest_detail::kBlockLanes)
+      dist_.resize(num_blocks * nearest_detail::kBlockLanes);
+    for (std::size_t k = 0; k < real_.size(); ++k) q_real_[k] = q[real_[k]];
+    nearest_detail::block_distances(blocks_.data(), num_blocks, real_.size(), q_real_.data(),
+                                    w_real_.data(), dist_.data());
+    const std::uint8_t* alive = tree.alive_flags();
+    const double* d = dist_.data();
+    Neighbor best;
+    if (!has_rest_) {
+      for (std::size_t i = 0; i < n; ++i) {
+        if (d[i] < best.distance_squared && alive[i] != 0) {
+          best.distance_squared = d[i];
+          best.index = static_cast<NodeIndex>(i);
+        }
+      }
+      return best;
+    }
+    const std::size_t nq = tree.nq();
+    const double* x = tree.configs();
+    for (std::size_t i = 0; i < n; ++i) {
+      if (!(d[i] < best.distance_squared) || alive[i] == 0) continue;
+      const double full = metric_.distance_squared(q.data(), x + i * nq, best.distance_squared);
+      if (full < best.distance_squared) {
+        best.distance_squared = full;
+        best.index = static_cast<NodeIndex>(i);
+      }
+    }
+    return best;
+  }
+
+ private:
+  void sync(const Tree& tree) const {
+    const std::size_t n = tree.size();
+    if (n < count_) {
+      blocks_.clear();
+      count_ = 0;
+    }
+    const std::size_t nr = real_.size();
+    constexpr std::size_t kL = nearest_detail::kBlockLanes;
+    for (; count_ < n; ++count_) {
+      const std::size_t lane = count_ % kL;
+      if (lane == 0) blocks_.resize(blocks_.size() + nr * kL, 0.0);
+      double* block = blocks_.data() + (count_ / kL) * nr * kL;
+      const ConfigView c = tree.config(static_cast<NodeIndex>(count_));
+      for (std::size_t k = 0; k < nr; ++k) block[k * kL + lane] = c[real_[k]];
+    }
+  }
+
+  JointMetric metric_{};
+  std::vector<std::size_t> real_;  // coordinates with a positive weight
+  std::vector<double> w_real_;
+  bool has_rest_ = false;  // ball or continuous terms
+  mutable std::vector<double> blocks_;
+  mutable std::size_t count_ = 0;  // nodes mirrored
+  mutable std::vector<double> q_real_, dist_;
+};
+
+// The structure the planners use (see docs/planning.md for the measurement): the block scan for
+// JointMetric (every agp::ConfigSpace), the plain scan for any other metric.
 template <NearestMetric M>
-using DefaultNearest = LinearNearest<M>;
+using DefaultNearest =
+    std::conditional_t<std::is_same_v<M, JointMetric>, BlockNearest, LinearNearest<M>>;
 
 }  // namespace agp
