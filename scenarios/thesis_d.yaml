@@ -74,8 +74,8 @@ tasks:
     - {obstacles: [box_r], translation_frame: table, translation: {x: [-0.05, 0.15], y: [-0.08, 0.08]}, yaw: [-0.5, 0.5], keep_free: [start], max_attempts: 1000}
     - {obstacles: [stack_l], translation_frame: table, translation: {x: [-0.05, 0.15], y: [-0.08, 0.08]}, yaw: [-0.5, 0.5], keep_free: [start], max_attempts: 1000}
 
-# AGP settings for this scene (the keys of agp bench --agp; docs/scenarios.md). The library
-# default threshold (2) is kept on purpose: docs/benchmarks.md's threshold block shows wider
-# ones reusing examples from the other half of the table, which cost checks here.
+# AGP settings tuned for this scene (the keys of agp bench --agp; docs/scenarios.md). At the
+# library default (2) no example of this scene is ever close enough; docs/benchmarks.md's
+# threshold block sweeps the threshold on every thesis scene and docs/agp.md reads the sweep.
 agp:
-  max_distance: 2
+  max_distance: 16

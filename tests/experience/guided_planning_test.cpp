@@ -215,6 +215,26 @@ TEST(GuidedPlanning, InterpolationTestSolvesAVisibleGoalAtTheFirstIteration) {
   EXPECT_EQ(r.stats.interpolation_tests, 1u);
 }
 
+// An attractor inside the wall: every expansion towards it fails, the radius grows past
+// threshold1 and the tree samples uniformly. Those iterations are RRT-Connect's (extend, then
+// connect) and skip line 11's bridge test; Algorithm 2 taken literally tests every iteration.
+TEST(GuidedPlanning, UniformPhaseIterationsAreRrtConnectIterations) {
+  World w;
+  Path attractors(7);
+  attractors.push_back(test::config(7, 0.5, 0.2));
+  ASSERT_FALSE(w.checker.is_valid(attractors[0]));
+  GuidedPlanningSettings s = settings_for(3, 100000);
+  const PlannerResult r = guided_plan(w.space, w.checker, w.start, w.goal, attractors, s);
+  ASSERT_TRUE(r.solved()) << to_string(r.status);
+  EXPECT_GT(r.stats.radius_increases, 0u);
+  EXPECT_GT(r.stats.interpolation_tests, 0u);
+  EXPECT_LT(r.stats.interpolation_tests, r.stats.iterations);
+  s.connect_when_uniform = false;
+  const PlannerResult literal = guided_plan(w.space, w.checker, w.start, w.goal, attractors, s);
+  ASSERT_TRUE(literal.solved()) << to_string(literal.status);
+  EXPECT_EQ(literal.stats.interpolation_tests, literal.stats.iterations);
+}
+
 TEST(GuidedPlanning, InvalidInputsAnswerAtOnce) {
   World w;
   GuidedPlanningSettings s = settings_for(0, 0);

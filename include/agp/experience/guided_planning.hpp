@@ -11,7 +11,8 @@
 //  * SAMPLE(a, r) (line 8): a itself when r = 0, uniform when r = inf, else
 //    space.sample_gaussian(a, sigma = r).
 //  * INTERPOLATIONVALID(c1, c2) (line 11): the straight edge between the closest node of each
-//    tree to the sample, checked with the checker's is_motion_valid, every iteration. A pair
+//    tree to the sample, checked with the checker's is_motion_valid, every guided iteration
+//    (every iteration when connect_when_uniform is off; see the uniform phase below). A pair
 //    that failed is not checked again while the nearest pair stays the same (the answer could
 //    not change), which saves checks when the sampler keeps returning an attractor.
 //  * NODEEXPANSION(c1, crand, e) (line 14): one EXTEND step of at most `range` (the RRT's).
@@ -31,7 +32,9 @@
 //  * Uniform phase (the thesis does not say which bidirectional RRT runs once a tree samples
 //    uniformly): with `connect_when_uniform` (default), an iteration that sampled uniformly
 //    (radius past threshold1, or attractors exhausted) is an RRT-Connect iteration: after the
-//    EXTEND of line 14 the other tree CONNECTs greedily towards the new node. Algorithm 2 taken
+//    EXTEND of line 14 the other tree CONNECTs greedily towards the new node, and line 11's
+//    bridge test is skipped (the CONNECT joins the trees; the test cost 45 % of AGP's checks
+//    on thesis_b and made a misleading example dearer than none). Algorithm 2 taken
 //    literally would then be an extend-extend RRT with only line 11's bridge test, slower than
 //    the RRT-Connect AGP is compared with, so a misleading example would cost more than none
 //    (compare agp bench --agp connect_when_uniform=0 and =1 on thesis_c or thesis_d).
@@ -218,12 +221,16 @@ PlannerResult guided_plan(const S& space, C& checker, ConfigView start, ConfigVi
     }
     // Lines 9-10: the closest node of each tree to the sample.
     const NodeIndex c1 = ws.nearest[t1].nearest(ws.trees[t1], ConfigView(c_rand)).index;
-    const NodeIndex c2 = ws.nearest[t2].nearest(ws.trees[t2], ConfigView(c_rand)).index;
+    // A uniform-phase iteration with connect_when_uniform is RRT-Connect's own (see the top).
+    const bool bridge = !(uniform && settings.connect_when_uniform);
+    const NodeIndex c2 =
+        bridge ? ws.nearest[t2].nearest(ws.trees[t2], ConfigView(c_rand)).index : kNoParent;
     // Lines 11-13: if the straight edge between them is valid, MAKEPATH.
     const NodeIndex n0 = t1 == 0 ? c1 : c2;  // node in the start tree
     const NodeIndex n1 = t1 == 0 ? c2 : c1;  // node in the goal tree
-    ++stats.interpolation_tests;
-    if (!(n0 == failed_pair[0] && n1 == failed_pair[1]) && !is_rejected_bridge(ws, n0, n1)) {
+    if (bridge) ++stats.interpolation_tests;
+    if (bridge && !(n0 == failed_pair[0] && n1 == failed_pair[1]) &&
+        !is_rejected_bridge(ws, n0, n1)) {
       const ConfigView q0 = ws.trees[0].config(n0);
       const ConfigView q1 = ws.trees[1].config(n1);
       if (checker.is_motion_valid(q0, q1)) {
