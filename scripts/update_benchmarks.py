@@ -10,8 +10,8 @@ prose around the blocks interprets them.
     python3 scripts/update_benchmarks.py collision mocap # some blocks
     AGP_TASKS=50 python3 scripts/update_benchmarks.py planning   # a quicker planning run
 
-Blocks: collision kinematics mocap taskdb nn planning sensitivity targets. Run from a release build
-(`bash scripts/build.sh release`); the tools are taken from build/bin.
+Blocks: collision kinematics mocap taskdb nn planning threshold sensitivity targets. Run from a
+release build (`bash scripts/build.sh release`); the tools are taken from build/bin.
 """
 
 import datetime
