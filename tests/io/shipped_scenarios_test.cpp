@@ -133,7 +133,7 @@ TEST(ShippedScenarios, AgpSettingsApply) {
   const std::map<std::string, double> tuned = {{"thesis_a", 2.0},
                                                {"thesis_b", 8.0},
                                                {"thesis_c", 8.0},
-                                               {"thesis_d", 2.0},
+                                               {"thesis_d", 16.0},
                                                {"unstructured", 2.0}};
   for (const auto& [name, max_distance] : tuned) {
     AgpSettings settings;
