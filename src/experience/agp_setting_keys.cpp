@@ -1,6 +1,7 @@
 #include "agp/experience/agp_setting_keys.hpp"
 
 #include <cmath>
+#include <cstdint>
 #include <exception>
 #include <sstream>
 
@@ -9,36 +10,64 @@
 namespace agp {
 namespace {
 
+// kReal: any number (the settings' validate() checks the range); kWhole: a whole number in
+// [0, max]; kFlag: 0 or 1.
+enum class KeyKind : std::uint8_t { kReal, kWhole, kFlag };
+
 struct AgpSettingKey {
   const char* name;
   const char* help;
-  double* (*field)(AgpSettings&, TaskDatabaseOptions&);
-  bool integer;
+  KeyKind kind;
+  double max;  // kWhole only
+  void (*set)(AgpSettings&, TaskDatabaseOptions&, double);
 };
 
 const AgpSettingKey kAgpSettingKeys[] = {
-    {"h1", "task comparison: weight of the init and goal distances (2.3.3)",
-     [](AgpSettings& s, TaskDatabaseOptions&) { return &s.comparison.h1; }, false},
-    {"h2", "task comparison: weight of the obstacle term, per metre (2.3.3)",
-     [](AgpSettings& s, TaskDatabaseOptions&) { return &s.comparison.h2; }, false},
-    {"max_distance", "similarity threshold: farther examples are not used (2.3.1)",
-     [](AgpSettings& s, TaskDatabaseOptions&) { return &s.comparison.max_distance; }, false},
+    {"h1", "task comparison: weight of the init and goal distances (2.3.3)", KeyKind::kReal, 0,
+     [](AgpSettings& s, TaskDatabaseOptions&, double v) { s.comparison.h1 = v; }},
+    {"h2", "task comparison: weight of the obstacle term, per metre (2.3.3)", KeyKind::kReal, 0,
+     [](AgpSettings& s, TaskDatabaseOptions&, double v) { s.comparison.h2 = v; }},
+    {"max_distance", "similarity threshold: farther examples are not used (2.3.1)", KeyKind::kReal,
+     0, [](AgpSettings& s, TaskDatabaseOptions&, double v) { s.comparison.max_distance = v; }},
     {"threshold1", "Gaussian radius past which sampling is uniform (Algorithm 2, line 17)",
-     [](AgpSettings& s, TaskDatabaseOptions&) { return &s.planning.threshold1; }, false},
+     KeyKind::kReal, 0,
+     [](AgpSettings& s, TaskDatabaseOptions&, double v) { s.planning.threshold1 = v; }},
     {"threshold2", "distance at which the next attractor is taken (Algorithm 2, line 22)",
-     [](AgpSettings& s, TaskDatabaseOptions&) { return &s.planning.threshold2; }, false},
-    {"radius_first", "first Gaussian radius after a failed expansion (INCREASE)",
-     [](AgpSettings& s, TaskDatabaseOptions&) { return &s.planning.radius_first; }, false},
-    {"radius_factor", "radius growth factor per failed expansion (INCREASE)",
-     [](AgpSettings& s, TaskDatabaseOptions&) { return &s.planning.radius_factor; }, false},
+     KeyKind::kReal, 0,
+     [](AgpSettings& s, TaskDatabaseOptions&, double v) { s.planning.threshold2 = v; }},
+    {"radius_first", "first Gaussian radius after a failed expansion (INCREASE)", KeyKind::kReal, 0,
+     [](AgpSettings& s, TaskDatabaseOptions&, double v) { s.planning.radius_first = v; }},
+    {"radius_factor", "radius growth factor per failed expansion (INCREASE)", KeyKind::kReal, 0,
+     [](AgpSettings& s, TaskDatabaseOptions&, double v) { s.planning.radius_factor = v; }},
     {"line_tolerance", "LineTracking: wrist distance from the fitted line that breaks it (m)",
-     [](AgpSettings& s, TaskDatabaseOptions&) { return &s.extraction.line_tracking.threshold; },
-     false},
+     KeyKind::kReal, 0,
+     [](AgpSettings& s, TaskDatabaseOptions&, double v) {
+       s.extraction.line_tracking.threshold = v;
+     }},
     {"guided_insert_fraction", "conciseness: guided tasks stored beyond this x max_distance",
-     [](AgpSettings& s, TaskDatabaseOptions&) { return &s.conciseness.guided_insert_fraction; },
-     false},
+     KeyKind::kReal, 0,
+     [](AgpSettings& s, TaskDatabaseOptions&, double v) {
+       s.conciseness.guided_insert_fraction = v;
+     }},
     {"obstacle_range", "obstacles farther than this from the hand are not relevant (m)",
-     [](AgpSettings&, TaskDatabaseOptions& d) { return &d.frames.range; }, false},
+     KeyKind::kReal, 0, [](AgpSettings&, TaskDatabaseOptions& d, double v) { d.frames.range = v; }},
+    {"max_per_frame", "at most this many relevant obstacles per frame (0: all)", KeyKind::kWhole,
+     1e6,
+     [](AgpSettings&, TaskDatabaseOptions& d, double v) {
+       d.frames.max_per_frame = static_cast<int>(v);
+     }},
+    {"min_search_iterations",
+     "conciseness: tasks whose search took fewer iterations are not stored", KeyKind::kWhole, 1e15,
+     [](AgpSettings& s, TaskDatabaseOptions&, double v) {
+       s.conciseness.min_search_iterations = static_cast<std::uint64_t>(v);
+     }},
+    {"connect_when_uniform",
+     "1: uniform-phase iterations are RRT-Connect's (CONNECT, no bridge test), 0: Algorithm 2 "
+     "literally",
+     KeyKind::kFlag, 0,
+     [](AgpSettings& s, TaskDatabaseOptions&, double v) {
+       s.planning.connect_when_uniform = v == 1.0;
+     }},
 };
 
 }  // namespace
@@ -57,43 +86,26 @@ void apply_agp_setting(const std::string& kv, AgpSettings& s, TaskDatabaseOption
   }
   AGP_DEMAND(used == text.size() && !text.empty(),
              "AGP setting '" << kv << "': '" << text << "' is not a number");
-  if (key == "max_per_frame") {
-    AGP_DEMAND(v >= 0 && v == std::floor(v) && v < 1e6,
-               "AGP setting max_per_frame must be a whole number >= 0, got " << text);
-    d.frames.max_per_frame = static_cast<int>(v);
-    return;
-  }
-  if (key == "min_search_iterations") {
-    AGP_DEMAND(v >= 0 && v == std::floor(v) && v < 1e15,
-               "AGP setting min_search_iterations must be a whole number >= 0, got " << text);
-    s.conciseness.min_search_iterations = static_cast<std::uint64_t>(v);
-    return;
-  }
-  if (key == "connect_when_uniform") {
-    AGP_DEMAND(v == 0.0 || v == 1.0, "AGP setting " << key << " must be 0 or 1, got " << text);
-    s.planning.connect_when_uniform = v == 1.0;
-    return;
-  }
   for (const AgpSettingKey& k : kAgpSettingKeys) {
-    if (key == k.name) {
-      *k.field(s, d) = v;
-      return;
+    if (key != k.name) continue;
+    if (k.kind == KeyKind::kWhole) {
+      AGP_DEMAND(
+          v >= 0 && v == std::floor(v) && v <= k.max,
+          "AGP setting " << key << " must be a whole number in [0, " << k.max << "], got " << text);
+    } else if (k.kind == KeyKind::kFlag) {
+      AGP_DEMAND(v == 0.0 || v == 1.0, "AGP setting " << key << " must be 0 or 1, got " << text);
     }
+    k.set(s, d, v);
+    return;
   }
   std::ostringstream keys;
-  for (const auto& [name, help] : agp_setting_keys()) keys << " " << name;
+  for (const AgpSettingKey& k : kAgpSettingKeys) keys << " " << k.name;
   AGP_THROW("AGP setting '" << kv << "': unknown key '" << key << "'; known:" << keys.str());
 }
 
 std::vector<std::pair<std::string, std::string>> agp_setting_keys() {
   std::vector<std::pair<std::string, std::string>> out;
   for (const AgpSettingKey& k : kAgpSettingKeys) out.emplace_back(k.name, k.help);
-  out.emplace_back("max_per_frame", "at most this many relevant obstacles per frame (0: all)");
-  out.emplace_back("min_search_iterations",
-                   "conciseness: tasks whose search took fewer iterations are not stored");
-  out.emplace_back(
-      "connect_when_uniform",
-      "1: uniform-phase iterations CONNECT the other tree (RRT-Connect), 0: extend only");
   return out;
 }
 

@@ -155,6 +155,38 @@ TEST(ShippedScenarios, AgpSettingsApply) {
     EXPECT_NE(std::string(e.what()).find("unknown key 'max_distanse'"), std::string::npos)
         << e.what();
   }
+  // Malformed texts and values of the wrong kind are refused, naming what was given; the
+  // settings keep their values.
+  const AgpSettings before = settings;
+  const TaskDatabaseOptions db_before = db;
+  const std::pair<const char*, const char*> bad_texts[] = {
+      {"h1", "'h1'"},
+      {"=3", "'=3'"},
+      {"h1=", "'h1='"},
+      {"h1=abc", "'abc' is not a number"},
+      {"h1=2x", "'2x' is not a number"},
+      {"max_per_frame=1.5", "max_per_frame must be a whole number"},
+      {"max_per_frame=-1", "got -1"},
+      {"max_per_frame=nan", "got nan"},
+      {"min_search_iterations=inf", "got inf"},
+      {"connect_when_uniform=2", "must be 0 or 1, got 2"},
+      {"connect_when_uniform=nan", "got nan"}};
+  for (const auto& [bad, says] : bad_texts) {
+    try {
+      apply_agp_setting(bad, settings, db);
+      ADD_FAILURE() << "'" << bad << "' was accepted";
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find(says), std::string::npos) << e.what();
+    }
+  }
+  EXPECT_EQ(settings.comparison.h1, before.comparison.h1);
+  EXPECT_EQ(db.frames.max_per_frame, db_before.frames.max_per_frame);
+  EXPECT_EQ(settings.planning.connect_when_uniform, before.planning.connect_when_uniform);
+  // A number of the right kind but out of range is caught by the settings' own check.
+  AgpSettings nan_h1;
+  TaskDatabaseOptions nan_db;
+  apply_agp_setting("h1=nan", nan_h1, nan_db);
+  EXPECT_THROW(nan_h1.validate(), Error);
 }
 
 // The new scenes: same seed, same tasks (bit for bit); their first 10 tasks are valid.
