@@ -84,7 +84,7 @@ ScanIsa best_scan_isa() {
 }
 
 bool scan_isa_available(ScanIsa isa) {
-  return isa == ScanIsa::kBase || static_cast<int>(isa) <= static_cast<int>(best_scan_isa());
+  return static_cast<int>(isa) <= static_cast<int>(best_scan_isa());  // kBase is 0
 }
 
 void block_distances(const double* blocks, std::size_t num_blocks, std::size_t num_real,

@@ -34,7 +34,7 @@
 //    (radius past threshold1, or attractors exhausted) is an RRT-Connect iteration: after the
 //    EXTEND of line 14 the other tree CONNECTs greedily towards the new node, and line 11's
 //    bridge test is skipped (the CONNECT joins the trees; the test cost 45 % of AGP's checks
-//    on thesis_b and made a misleading example dearer than none). Algorithm 2 taken
+//    on thesis_b). Algorithm 2 taken
 //    literally would then be an extend-extend RRT with only line 11's bridge test, slower than
 //    the RRT-Connect AGP is compared with, so a misleading example would cost more than none
 //    (compare agp bench --agp connect_when_uniform=0 and =1 on thesis_c or thesis_d).

@@ -327,7 +327,9 @@ const char* scan_isa_name(ScanIsa isa);
 // added, through JointMetric itself, only for nodes whose real part beats the best so far. Same
 // answer as LinearNearest<JointMetric>, bit for bit (same operations in the same order, same
 // tie rule: the lowest index). The mirror follows the arena: insert() or nearest() appends the
-// nodes added since (trees only grow; a tree smaller than the mirror was reset and is re-read).
+// nodes added since (trees only grow). A tree that is reset must be followed by clear(), as
+// for KdTreeNearest (PlannerWorkspace::reset does both); a tree found smaller than the mirror
+// is re-read, but one reset to as many nodes or more cannot be told from a grown one.
 class BlockNearest {
  public:
   using Metric = JointMetric;
@@ -369,21 +371,14 @@ class BlockNearest {
                                     w_real_.data(), dist_.data());
     const std::uint8_t* alive = tree.alive_flags();
     const double* d = dist_.data();
-    Neighbor best;
-    if (!has_rest_) {
-      for (std::size_t i = 0; i < n; ++i) {
-        if (d[i] < best.distance_squared && alive[i] != 0) {
-          best.distance_squared = d[i];
-          best.index = static_cast<NodeIndex>(i);
-        }
-      }
-      return best;
-    }
-    const std::size_t nq = tree.nq();
     const double* x = tree.configs();
+    const std::size_t nq = tree.nq();
+    Neighbor best;
     for (std::size_t i = 0; i < n; ++i) {
       if (!(d[i] < best.distance_squared) || alive[i] == 0) continue;
-      const double full = metric_.distance_squared(q.data(), x + i * nq, best.distance_squared);
+      // The real part is the whole distance unless the metric has wrapped or ball terms.
+      const double full =
+          has_rest_ ? metric_.distance_squared(q.data(), x + i * nq, best.distance_squared) : d[i];
       if (full < best.distance_squared) {
         best.distance_squared = full;
         best.index = static_cast<NodeIndex>(i);
