@@ -10,8 +10,8 @@ prose around the blocks interprets them.
     python3 scripts/update_benchmarks.py collision mocap # some blocks
     AGP_TASKS=50 python3 scripts/update_benchmarks.py planning   # a quicker planning run
 
-Blocks: collision kinematics mocap taskdb nn planning threshold sensitivity targets. Run from a
-release build (`bash scripts/build.sh release`); the tools are taken from build/bin.
+Blocks: collision kinematics mocap taskdb nn planning threshold blocked sensitivity targets.
+Run from a release build (`bash scripts/build.sh release`); the tools are taken from build/bin.
 """
 
 import datetime
@@ -206,6 +206,37 @@ def threshold_block():
                               "..."]) + note + "\n".join(rows) + "\n")
 
 
+# What a tree does with a blocked attractor (guided_planning.hpp, docs/agp.md): the thesis
+# literal (skip_blocked=0) against giving it up after N uniform iterations, on every thesis scene.
+BLOCKED = [("skip_blocked", "0"), ("blocked_uniform_iterations", "0"),
+           ("blocked_uniform_iterations", "8"), ("blocked_uniform_iterations", "32"),
+           ("blocked_uniform_iterations", "128")]
+
+
+def blocked_block():
+    base, cmds = bench_dirs(THESIS, "rrtconnect", tag="blk_base")
+    rrt = {}
+    for s, d in zip(THESIS, base):
+        with open(os.path.join(d, "summary.json")) as f:
+            rrt[s] = json.load(f)["planners"][0]["total_time_s"]
+    rows = ["| setting | " + " | ".join(THESIS) + " |", "|---|" + "---:|" * len(THESIS)]
+    for key, v in BLOCKED:
+        cells = []
+        for s in THESIS:
+            p, c = agp_run(s, key, v, f"blk_{key}_{v}")
+            cmds += c
+            cells.append(f"{p['total_time_s'] / rrt[s]:.2f} ({p['p99_ms']:.1f} ms, "
+                         f"{p['mean_collision_checks']:.0f})")
+        rows.append(f"| {key}={v} | " + " | ".join(cells) + " |")
+    rows.append("| RRT-Connect total s | " + " | ".join(f"{rrt[s]:.4g}" for s in THESIS) + " |")
+    note = (f"\n{TASKS} tasks, seed 1, 5 s limit. Each cell: AGP total time / RRT-Connect total "
+            "time (RRT-Connect run just before, alone), then AGP's p99 per task and mean "
+            "collision checks per task. The scene files' own settings apply (thesis_b, c, d: "
+            "their max_distance).\n\n")
+    return (stamp(cmds[:1] + ["... one per scene, then per scene and row:", cmds[len(THESIS)],
+                              "..."]) + note + "\n".join(rows) + "\n")
+
+
 def load_gbench(binary):
     path = os.path.join(OUT, binary + ".json")
     if not os.path.exists(path):
@@ -290,6 +321,7 @@ BLOCKS = {
     "planning": planning_block,
     "sensitivity": sensitivity_block,
     "threshold": threshold_block,
+    "blocked": blocked_block,
     "targets": targets_block,  # last: reads the outputs of the others
 }
 

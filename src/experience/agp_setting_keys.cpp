@@ -68,6 +68,17 @@ const AgpSettingKey kAgpSettingKeys[] = {
      [](AgpSettings& s, TaskDatabaseOptions&, double v) {
        s.planning.connect_when_uniform = v == 1.0;
      }},
+    {"skip_blocked",
+     "1: a tree gives a blocked attractor up after blocked_uniform_iterations uniform "
+     "iterations, 0: Algorithm 2 literally (uniform until it comes within threshold2)",
+     KeyKind::kFlag, 0,
+     [](AgpSettings& s, TaskDatabaseOptions&, double v) { s.planning.skip_blocked = v == 1.0; }},
+    {"blocked_uniform_iterations",
+     "skip_blocked: a tree's uniform iterations before it takes its next attractor",
+     KeyKind::kWhole, 1e15,
+     [](AgpSettings& s, TaskDatabaseOptions&, double v) {
+       s.planning.blocked_uniform_iterations = static_cast<std::uint64_t>(v);
+     }},
 };
 
 }  // namespace

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <vector>
@@ -233,6 +234,46 @@ TEST(GuidedPlanning, UniformPhaseIterationsAreRrtConnectIterations) {
   const PlannerResult literal = guided_plan(w.space, w.checker, w.start, w.goal, attractors, s);
   ASSERT_TRUE(literal.solved()) << to_string(literal.status);
   EXPECT_EQ(literal.stats.interpolation_tests, literal.stats.iterations);
+}
+
+// Each tree's first attractor lies inside the wall, away from the gap (an example whose
+// obstacles were elsewhere); the next ones lead through the gap. With skip_blocked a tree gives
+// its blocked attractor up after blocked_uniform_iterations uniform iterations and follows the
+// others through the passage; Algorithm 2 taken literally leaves both trees sampling uniformly
+// for the rest of the query (RRT-Connect through the narrow passage), and never skips.
+TEST(GuidedPlanning, BlockedAttractorIsGivenUpForTheNextOne) {
+  World w;
+  std::vector<double> entrance = test::config(7, 0.4, 0.25), exit = test::config(7, 0.6, 0.25);
+  for (std::size_t i = 1; i <= 3; ++i) entrance[i] = exit[i] = 0.5;
+  Path attractors(7);
+  attractors.push_back(test::config(7, 0.5, 0.2));  // in the wall: the start tree's first
+  attractors.push_back(entrance);
+  attractors.push_back(exit);
+  attractors.push_back(test::config(7, 0.5, 0.8));  // in the wall: the goal tree's first
+  ASSERT_FALSE(w.checker.is_valid(attractors[0]));
+  ASSERT_TRUE(w.checker.is_motion_valid(attractors[1], attractors[2]));
+  ASSERT_FALSE(w.checker.is_valid(attractors[3]));
+  std::vector<std::uint64_t> skipping_iterations, literal_iterations;
+  for (std::uint64_t seed = 1; seed <= 9; ++seed) {
+    GuidedPlanningSettings s = settings_for(seed, 100000);
+    ASSERT_TRUE(s.skip_blocked);  // the default
+    s.blocked_uniform_iterations = 4;
+    const PlannerResult skipping = guided_plan(w.space, w.checker, w.start, w.goal, attractors, s);
+    ASSERT_TRUE(skipping.solved()) << "seed " << seed;
+    EXPECT_GE(skipping.stats.attractor_skips, 1u) << "seed " << seed;
+    BoxChecker oracle(7, w.boxes, 0.001);
+    EXPECT_TRUE(is_path_valid(w.space, oracle, skipping.path, 0.001));
+    s.skip_blocked = false;
+    const PlannerResult literal = guided_plan(w.space, w.checker, w.start, w.goal, attractors, s);
+    ASSERT_TRUE(literal.solved()) << "seed " << seed;
+    EXPECT_EQ(literal.stats.attractor_skips, 0u);
+    skipping_iterations.push_back(skipping.stats.iterations);
+    literal_iterations.push_back(literal.stats.iterations);
+  }
+  std::sort(skipping_iterations.begin(), skipping_iterations.end());
+  std::sort(literal_iterations.begin(), literal_iterations.end());
+  EXPECT_LT(skipping_iterations[4], literal_iterations[4]);  // medians
+  EXPECT_LT(skipping_iterations.back(), literal_iterations.back());
 }
 
 TEST(GuidedPlanning, InvalidInputsAnswerAtOnce) {

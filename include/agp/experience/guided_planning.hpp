@@ -22,6 +22,15 @@
 //    joint space). The thesis asks that uniform sampling start (threshold1) before a blocked
 //    attractor is counted as reached (threshold2): with the defaults, 9 failed expansions make
 //    the Gaussian uniform while the tree must come within 0.25 rad of the attractor to move on.
+//  * A blocked attractor (the thesis does not say what follows lines 17-18 if the uniform tree
+//    never comes within threshold2 of a1): with `skip_blocked` (default), once a tree has
+//    sampled uniformly for `blocked_uniform_iterations` of its iterations it gives a1 up and
+//    takes the next attractor with radius 0 (lines 23-24), as line 22 would have had the tree
+//    reached it; the last target is never given up. Without it (the thesis literal) a tree
+//    whose first attractor is blocked, e.g. by an obstacle that moved since the example, keeps
+//    sampling uniformly for the rest of the query and the example's later attractors are
+//    never used. On the thesis scenes most of the tail queries were such (docs/agp.md gives
+//    the measurement and the choice of 32 iterations).
 //  * Line 21, "closest node to a1 in T1", is kept incrementally: trees only grow, so only new
 //    nodes can come closer; it is recomputed by one nearest-neighbour query when the attractor
 //    changes (or nodes are pruned). Same result as a query per iteration.
@@ -74,6 +83,8 @@ struct GuidedPlanningSettings {
   double threshold2 = 0.25;       // attractor reached: next attractor (line 22)
   AfterLastAttractor after_last = AfterLastAttractor::kOtherRoot;
   bool connect_when_uniform = true;  // uniform-phase iterations are RRT-Connect's (see above)
+  bool skip_blocked = true;          // give a blocked attractor up (see above)
+  std::uint64_t blocked_uniform_iterations = 32;  // its uniform iterations before it is given up
 
   std::string problem() const {
     std::ostringstream os;
@@ -105,9 +116,10 @@ namespace internal {
 
 // The guidance state of one tree: its attractor sequence and where it is in it.
 struct TreeGuide {
-  Path targets;             // attractors in this tree's order (+ the other root, see above)
-  std::size_t current = 0;  // index in targets; == targets.size() when exhausted
-  double radius = 0.0;      // radius1 of Algorithm 2 for this tree
+  Path targets;                    // attractors in this tree's order (+ the other root, see above)
+  std::size_t current = 0;         // index in targets; == targets.size() when exhausted
+  double radius = 0.0;             // radius1 of Algorithm 2 for this tree
+  std::uint64_t uniform_left = 0;  // skip_blocked: uniform iterations before a1 is given up
   double best_sq = std::numeric_limits<double>::infinity();  // line 21, squared
 
   bool active() const { return current < targets.size(); }
@@ -187,7 +199,17 @@ PlannerResult guided_plan(const S& space, C& checker, ConfigView start, ConfigVi
     } else {
       tg.radius += settings.radius_increment;
     }
-    if (tg.radius > settings.threshold1) tg.radius = kInf;
+    if (tg.radius > settings.threshold1) {
+      tg.radius = kInf;  // line 18
+      tg.uniform_left = settings.blocked_uniform_iterations;
+    }
+  };
+  // Lines 23-24 (next attractor, radius 0), also taken by skip_blocked.
+  auto next_attractor = [&](internal::TreeGuide& tg, int t) {
+    ++tg.current;
+    tg.radius = 0.0;
+    tg.best_sq =
+        tg.active() ? ws.nearest[t].nearest(ws.trees[t], tg.attractor()).distance_squared : kInf;
   };
   // A candidate path failed the fine re-validation and lost a tree branch. The expansion that
   // grew that branch failed after all (its edge passed the coarse check only), so the tree's
@@ -209,6 +231,14 @@ PlannerResult guided_plan(const S& space, C& checker, ConfigView start, ConfigVi
   for (; !deadline.expired(iteration); ++iteration, t1 = 1 - t1) {
     const int t2 = 1 - t1;
     internal::TreeGuide& g = guide[t1];
+    if (settings.skip_blocked && g.radius == kInf && g.current + 1 < g.targets.size()) {
+      if (g.uniform_left == 0) {
+        ++stats.attractor_skips;
+        next_attractor(g, t1);
+      } else {
+        --g.uniform_left;
+      }
+    }
     // Line 8: c_rand <- SAMPLE(a1, radius1).
     const bool uniform = !g.active() || g.radius == kInf;
     if (uniform) {
@@ -288,11 +318,8 @@ PlannerResult guided_plan(const S& space, C& checker, ConfigView start, ConfigVi
     }
     // Lines 22-25: close enough to a1, move on to the next attractor with radius 0.
     if (g.active() && g.best_sq < threshold2_sq) {
-      ++g.current;
       ++stats.attractor_switches;
-      g.radius = 0.0;
-      g.best_sq =
-          g.active() ? ws.nearest[t1].nearest(ws.trees[t1], g.attractor()).distance_squared : kInf;
+      next_attractor(g, t1);
     }
     // Line 26: swap the trees (the loop's t1 = 1 - t1).
   }

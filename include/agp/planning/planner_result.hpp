@@ -23,6 +23,7 @@ struct PlannerStats {
   std::uint64_t fine_validation_failures = 0;  // candidate paths rejected by it
   // Guided planning (Algorithm 2) only.
   std::uint64_t attractor_switches = 0;   // times a tree moved on to its next attractor (line 23)
+  std::uint64_t attractor_skips = 0;      // blocked attractors given up (skip_blocked)
   std::uint64_t radius_increases = 0;     // INCREASE(radius) calls (line 16)
   std::uint64_t interpolation_tests = 0;  // INTERPOLATIONVALID calls (line 11)
   double time_s = 0.0;                    // whole query
