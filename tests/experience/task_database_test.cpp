@@ -163,6 +163,13 @@ TEST_F(TaskIndexTest, AnswersExactlyAsTheLinearScan) {
       } else {
         EXPECT_TRUE(std::isinf(m.distance.total));
       }
+      // Without query obstacles the pick is a lower bound (AgpPlanner's first stage): no
+      // example then means no example with them.
+      const ExampleMatch bound = index.pick(i, g, LocalObstacles{}, s);
+      if (m.found()) {
+        EXPECT_TRUE(bound.found()) << "query " << q;
+        EXPECT_LE(bound.distance.total, m.distance.total) << "query " << q;
+      }
       evaluated += m.evaluated;
       ++queries;
     }

@@ -175,13 +175,26 @@ AgpResult AgpPlanner::plan(C& checker, const Environment& environment, ConfigVie
   attractors_.reset(static_cast<std::size_t>(cs.nq()));
 
   // Line 1: DBPICKTASK. A query the planner will refuse (wrong size, not finite) skips it.
+  // In two stages: with no query obstacles the obstacle term is 0, so a first pick gives a lower
+  // bound of every distance; when no stored task is within max_distance even then, none is, and
+  // the relevant obstacles (two forward kinematics and every obstacle's transform) are not
+  // computed (a task that is stored computes them at line 4). Same answer as one pick; this is
+  // what keeps a database that never matches (unstructured tasks) next to free.
   LocalObstacles obstacles;
+  bool have_obstacles = false;
+  const auto compute_obstacles = [&] {
+    obstacles =
+        relevant_obstacles(model_, group_, data_, environment, start, goal, database_.frames());
+    have_obstacles = true;
+  };
   const bool usable = query_usable(start, goal);
   if (usable) {
     const auto t0 = Clock::now();
-    obstacles =
-        relevant_obstacles(model_, group_, data_, environment, start, goal, database_.frames());
-    result.example = database_.pick(start, goal, obstacles, settings_.comparison);
+    result.example = database_.pick(start, goal, LocalObstacles{}, settings_.comparison);
+    if (result.example.found()) {
+      compute_obstacles();
+      result.example = database_.pick(start, goal, obstacles, settings_.comparison);
+    }
     if (result.example.found()) {
       const TaskRecord& ex =
           database_.index().record(static_cast<std::size_t>(result.example.index));
@@ -215,6 +228,7 @@ AgpResult AgpPlanner::plan(C& checker, const Environment& environment, ConfigVie
 
   // Line 4: DBINSERTTASK under the conciseness rule.
   if (result.inserted()) {
+    if (!have_obstacles) compute_obstacles();
     insert(result, make_record(start, goal, std::move(obstacles), result.plan.raw_path,
                                result.extraction, result.example));
   }
