@@ -206,11 +206,12 @@ def threshold_block():
                               "..."]) + note + "\n".join(rows) + "\n")
 
 
-# What a tree does with a blocked attractor (guided_planning.hpp, docs/agp.md): the thesis
-# literal (skip_blocked=0) against giving it up after N uniform iterations, on every thesis scene.
-BLOCKED = [("skip_blocked", "0"), ("blocked_uniform_iterations", "0"),
-           ("blocked_uniform_iterations", "8"), ("blocked_uniform_iterations", "32"),
-           ("blocked_uniform_iterations", "128")]
+# What a tree does with a blocked attractor and how many examples guide a query
+# (guided_planning.hpp, docs/agp.md): the thesis literal (skip_blocked=0: one example, uniform
+# once blocked) against the defaults and one change from them per row, on every thesis scene.
+BLOCKED = [("skip_blocked", "0"), ("max_examples", "1"), ("blocked_uniform_iterations", "0"),
+           ("blocked_uniform_iterations", "128"), ("max_examples", "6"),
+           ("max_examples", "3")]  # the last row: the defaults (32 iterations, 3 examples)
 
 
 def blocked_block():
@@ -227,7 +228,8 @@ def blocked_block():
             cmds += c
             cells.append(f"{p['total_time_s'] / rrt[s]:.2f} ({p['p99_ms']:.1f} ms, "
                          f"{p['mean_collision_checks']:.0f})")
-        rows.append(f"| {key}={v} | " + " | ".join(cells) + " |")
+        label = "defaults" if (key, v) == BLOCKED[-1] else f"{key}={v}"
+        rows.append(f"| {label} | " + " | ".join(cells) + " |")
     rows.append("| RRT-Connect total s | " + " | ".join(f"{rrt[s]:.4g}" for s in THESIS) + " |")
     note = (f"\n{TASKS} tasks, seed 1, 5 s limit. Each cell: AGP total time / RRT-Connect total "
             "time (RRT-Connect run just before, alone), then AGP's p99 per task and mean "

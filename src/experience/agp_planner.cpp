@@ -11,6 +11,7 @@ void ConcisenessSettings::validate() const {
 }
 
 void AgpSettings::validate() const {
+  AGP_DEMAND(max_examples >= 1, "AGP settings: max_examples must be >= 1, got " << max_examples);
   comparison.validate();
   extraction.validate();
   planning.validate();

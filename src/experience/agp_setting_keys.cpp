@@ -68,6 +68,11 @@ const AgpSettingKey kAgpSettingKeys[] = {
      [](AgpSettings& s, TaskDatabaseOptions&, double v) {
        s.planning.connect_when_uniform = v == 1.0;
      }},
+    {"max_examples", "examples whose attractors guide a query, closest first (1: the thesis's)",
+     KeyKind::kWhole, 64,
+     [](AgpSettings& s, TaskDatabaseOptions&, double v) {
+       s.max_examples = static_cast<std::size_t>(v);
+     }},
     {"skip_blocked",
      "1: a tree gives a blocked attractor up after blocked_uniform_iterations uniform "
      "iterations, 0: Algorithm 2 literally (uniform until it comes within threshold2)",

@@ -322,6 +322,7 @@ struct TaskIndex::Query {
   const double* obstacles_xyz;  // init-frame obstacles, then goal-frame ones
   std::size_t num_init, num_goal;
   const TaskComparisonSettings* settings;
+  std::span<const std::ptrdiff_t> exclude;  // record indices not to answer
 };
 
 int TaskIndex::build_node(std::vector<std::uint32_t>& order, const std::vector<double>& points,
@@ -441,6 +442,9 @@ void TaskIndex::scan(const Slots& slots, std::size_t slot, const Query& q, Examp
               obstacle_term_flat(q.obstacles_xyz + 3 * q.num_init, q.num_goal, xyz + 3 * ob[1],
                                  ob[2] - ob[1], s.missing_obstacle_cost));
   if ((config_bound + d.obstacles) * (1.0 - kBoundRelativeSlack) > best.distance.total) return;
+  if (std::find(q.exclude.begin(), q.exclude.end(),
+                static_cast<std::ptrdiff_t>(slots.task[slot])) != q.exclude.end())
+    return;
 
   const auto nq = static_cast<std::size_t>(nq_);
   const double* c = slots.config.data() + slot * 2 * nq;
@@ -512,7 +516,8 @@ void TaskIndex::scan_leaf(std::uint32_t begin, std::uint32_t end, const Query& q
 }
 
 ExampleMatch TaskIndex::pick(ConfigView c_init, ConfigView c_goal, const LocalObstacles& obstacles,
-                             const TaskComparisonSettings& settings) const {
+                             const TaskComparisonSettings& settings,
+                             std::span<const std::ptrdiff_t> exclude) const {
   settings.validate();
   AGP_DEMAND(static_cast<int>(c_init.size()) == nq_,
              "task query: c_init has " << c_init.size() << " values, the space has nq = " << nq_);
@@ -542,7 +547,8 @@ ExampleMatch TaskIndex::pick(ConfigView c_init, ConfigView c_goal, const LocalOb
     const double float_rslack = static_cast<double>(m_ + 4) * 0x1p-22 + 1e-6;
     const Query q{
         work.data(), z_f.data(),        float_slack,           float_rslack,          c_init,
-        c_goal,      work.data() + dim, obstacles.init.size(), obstacles.goal.size(), &settings};
+        c_goal,      work.data() + dim, obstacles.init.size(), obstacles.goal.size(), &settings,
+        exclude};
 
     // Unindexed tasks first (the most recent ones), then best-first over the tree: the node of
     // smallest bound is opened next, and the search ends when that bound exceeds the best total.

@@ -170,6 +170,10 @@ TEST_F(AgpPlannerTest, SequenceReusesExamplesAndTheDatabaseStaysConcise) {
       EXPECT_EQ(r.inserted_id, 1);
     }
     (r.guided() ? guided : scratch)++;
+    // Line 1 hands over up to max_examples examples, the first being the one reported.
+    EXPECT_EQ(r.examples > 0, r.guided()) << "task " << i;
+    EXPECT_LE(r.examples, static_cast<int>(agp.settings().max_examples)) << "task " << i;
+    EXPECT_LE(static_cast<std::size_t>(r.examples), r.db_entries) << "task " << i;
     // The rule, checked against the result. Extraction runs only for a task the rule would
     // store, so a task without attractors is exactly one decided kSkippedTrivial.
     const bool has_attractors = r.decision != InsertDecision::kSkippedTrivial;

@@ -236,6 +236,17 @@ TEST(GuidedPlanning, UniformPhaseIterationsAreRrtConnectIterations) {
   EXPECT_EQ(literal.stats.interpolation_tests, literal.stats.iterations);
 }
 
+// Iteration counts of the same queries (one per seed) by two planners: the first needs fewer
+// in the median and in the worst query (heavy tails make a mean meaningless here).
+void expect_fewer_iterations(std::vector<std::uint64_t> a, std::vector<std::uint64_t> b) {
+  ASSERT_EQ(a.size(), b.size());
+  ASSERT_FALSE(a.empty());
+  std::sort(a.begin(), a.end());
+  std::sort(b.begin(), b.end());
+  EXPECT_LT(a[a.size() / 2], b[b.size() / 2]);
+  EXPECT_LT(a.back(), b.back());
+}
+
 // Each tree's first attractor lies inside the wall, away from the gap (an example whose
 // obstacles were elsewhere); the next ones lead through the gap. With skip_blocked a tree gives
 // its blocked attractor up after blocked_uniform_iterations uniform iterations and follows the
@@ -270,10 +281,43 @@ TEST(GuidedPlanning, BlockedAttractorIsGivenUpForTheNextOne) {
     skipping_iterations.push_back(skipping.stats.iterations);
     literal_iterations.push_back(literal.stats.iterations);
   }
-  std::sort(skipping_iterations.begin(), skipping_iterations.end());
-  std::sort(literal_iterations.begin(), literal_iterations.end());
-  EXPECT_LT(skipping_iterations[4], literal_iterations[4]);  // medians
-  EXPECT_LT(skipping_iterations.back(), literal_iterations.back());
+  expect_fewer_iterations(skipping_iterations, literal_iterations);
+}
+
+// Two examples: every attractor of the closest lies in the wall; the second one's lead through
+// the gap. A tree that has given up every target of the first example (its attractors, then
+// the other root after blocked_uniform_iterations uniform iterations) takes the second; with
+// the first example alone the trees end as plain RRT-Connect through the narrow passage.
+TEST(GuidedPlanning, ATreeMovesOnToTheNextExample) {
+  World w;
+  std::vector<double> entrance = test::config(7, 0.4, 0.25), exit = test::config(7, 0.6, 0.25);
+  for (std::size_t i = 1; i <= 3; ++i) entrance[i] = exit[i] = 0.5;
+  Path examples[2] = {Path(7), Path(7)};
+  examples[0].push_back(test::config(7, 0.5, 0.2));
+  examples[0].push_back(test::config(7, 0.5, 0.8));
+  examples[1].push_back(entrance);
+  examples[1].push_back(exit);
+  for (std::size_t i = 0; i < 2; ++i) ASSERT_FALSE(w.checker.is_valid(examples[0][i]));
+  std::vector<std::uint64_t> two, one;
+  for (std::uint64_t seed = 1; seed <= 9; ++seed) {
+    GuidedPlanningSettings s = settings_for(seed, 100000);
+    s.blocked_uniform_iterations = 4;
+    DefaultWorkspace<BoxSpace> ws;
+    const PlannerResult both =
+        guided_plan(w.space, w.checker, w.start, w.goal, std::span<const Path>(examples, 2), s, ws);
+    ASSERT_TRUE(both.solved()) << "seed " << seed;
+    if (both.stats.iterations > 100) {
+      EXPECT_GE(both.stats.examples_switched, 1u) << "seed " << seed;
+    }
+    BoxChecker oracle(7, w.boxes, 0.001);
+    EXPECT_TRUE(is_path_valid(w.space, oracle, both.path, 0.001));
+    const PlannerResult first = guided_plan(w.space, w.checker, w.start, w.goal, examples[0], s);
+    ASSERT_TRUE(first.solved()) << "seed " << seed;
+    EXPECT_EQ(first.stats.examples_switched, 0u);
+    two.push_back(both.stats.iterations);
+    one.push_back(first.stats.iterations);
+  }
+  expect_fewer_iterations(two, one);
 }
 
 TEST(GuidedPlanning, InvalidInputsAnswerAtOnce) {

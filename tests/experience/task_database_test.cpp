@@ -170,6 +170,20 @@ TEST_F(TaskIndexTest, AnswersExactlyAsTheLinearScan) {
         EXPECT_TRUE(bound.found()) << "query " << q;
         EXPECT_LE(bound.distance.total, m.distance.total) << "query " << q;
       }
+      // Leaving the answer out gives the next closest task (AgpPlanner's further examples).
+      if (m.found() && q % 10 == 0) {
+        std::vector<TaskRecord> rest = tasks;
+        rest.erase(rest.begin() + m.index);
+        double next_best = 0;
+        const std::ptrdiff_t next = pick_example_linear(space, i, g, obs, rest, s, &next_best);
+        const std::ptrdiff_t excluded[] = {m.index};
+        const ExampleMatch m2 = index.pick(i, g, obs, s, excluded);
+        ASSERT_EQ(m2.found(), next >= 0) << "query " << q;
+        if (next >= 0) {
+          EXPECT_EQ(m2.id, rest[static_cast<std::size_t>(next)].id) << "query " << q;
+          EXPECT_EQ(m2.distance.total, next_best);
+        }
+      }
       evaluated += m.evaluated;
       ++queries;
     }

@@ -80,6 +80,10 @@ struct AgpSettings {
   AttractorExtractionSettings extraction;
   GuidedPlanningSettings planning;  // includes the RRT-Connect settings and the seed
   ConcisenessSettings conciseness;
+  // Line 1 hands guided planning the attractors of up to this many examples within
+  // max_distance, closest first; a tree that has given up every target of one example takes
+  // the next (guided_planning.hpp). 1: the thesis's single example.
+  std::size_t max_examples = 3;
   std::string scenario;   // stored with every task (provenance)
   void validate() const;  // throws agp::Error naming the field
 };
@@ -102,7 +106,8 @@ struct AgpResult {
   PlannerResult plan;    // of guided planning (or RRT-Connect without an example)
   ExampleMatch example;  // line 1; example.found() == false: planned from scratch
   std::int64_t example_id = 0;
-  int example_attractors = 0;      // attractors handed to guided planning
+  int example_attractors = 0;      // attractors of that example handed to guided planning
+  int examples = 0;                // examples handed to guided planning (closest first)
   AttractorExtraction extraction;  // line 3 (empty unless the rule let the task be stored)
   InsertDecision decision = InsertDecision::kSkippedUnsolved;
   std::int64_t inserted_id = 0;
@@ -162,7 +167,8 @@ class AgpPlanner {
   AgpSettings settings_;
   Data data_;
   DefaultWorkspace<ConfigSpace> workspace_;  // reused across queries
-  Path attractors_;                          // the example's attractors, as a Path
+  std::vector<Path> examples_;               // the examples' attractors, closest first
+  std::vector<std::ptrdiff_t> picked_;       // their record indices
 };
 
 template <ValidityChecker C>
@@ -172,7 +178,11 @@ AgpResult AgpPlanner::plan(C& checker, const Environment& environment, ConfigVie
   GuidedPlanningSettings planning = settings_.planning;
   planning.planner.seed = seed;
   const ConfigSpace& cs = space();
-  attractors_.reset(static_cast<std::size_t>(cs.nq()));
+  const auto nq = static_cast<std::size_t>(cs.nq());
+  if (examples_.size() < settings_.max_examples)
+    examples_.resize(settings_.max_examples, Path(cs.nq()));
+  for (Path& p : examples_) p.reset(nq);
+  picked_.clear();
 
   // Line 1: DBPICKTASK. A query the planner will refuse (wrong size, not finite) skips it.
   // In two stages: with no query obstacles the obstacle term is 0, so a first pick gives a lower
@@ -195,18 +205,27 @@ AgpResult AgpPlanner::plan(C& checker, const Environment& environment, ConfigVie
       compute_obstacles();
       result.example = database_.pick(start, goal, obstacles, settings_.comparison);
     }
-    if (result.example.found()) {
-      const TaskRecord& ex =
-          database_.index().record(static_cast<std::size_t>(result.example.index));
-      result.example_id = ex.id;
-      result.example_attractors = ex.num_attractors();
-      for (int i = 0; i < ex.num_attractors(); ++i) attractors_.push_back(ex.attractor(i));
+    ExampleMatch match = result.example;
+    while (match.found()) {
+      const TaskRecord& ex = database_.index().record(static_cast<std::size_t>(match.index));
+      if (picked_.empty()) {
+        result.example_id = ex.id;
+        result.example_attractors = ex.num_attractors();
+      }
+      Path& list = examples_[picked_.size()];
+      for (int i = 0; i < ex.num_attractors(); ++i) list.push_back(ex.attractor(i));
+      picked_.push_back(match.index);
+      if (picked_.size() >= settings_.max_examples) break;
+      match = database_.pick(start, goal, obstacles, settings_.comparison, picked_);
     }
+    result.examples = static_cast<int>(picked_.size());
     result.pick_time_s = seconds_since(t0);
   }
 
   // Line 2: GUIDEDPLANNING (plain RRT-Connect when attractors_ is empty).
-  result.plan = guided_plan(cs, checker, start, goal, attractors_, planning, workspace_);
+  result.plan =
+      guided_plan(cs, checker, start, goal, std::span<const Path>(examples_.data(), picked_.size()),
+                  planning, workspace_);
 
   // Line 3: ATTRACTOREXTRACTION on the raw path, for a task line 4 would store if it has
   // attractors (the rule's other clauses do not depend on them).

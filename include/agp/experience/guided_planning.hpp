@@ -26,11 +26,14 @@
 //    never comes within threshold2 of a1): with `skip_blocked` (default), once a tree has
 //    sampled uniformly for `blocked_uniform_iterations` of its iterations it gives a1 up and
 //    takes the next attractor with radius 0 (lines 23-24), as line 22 would have had the tree
-//    reached it; the last target is never given up. Without it (the thesis literal) a tree
-//    whose first attractor is blocked, e.g. by an obstacle that moved since the example, keeps
-//    sampling uniformly for the rest of the query and the example's later attractors are
-//    never used. On the thesis scenes most of the tail queries were such (docs/agp.md gives
-//    the measurement and the choice of 32 iterations).
+//    reached it. Past the last target (the other root, or the last attractor with kUniform)
+//    the tree takes the next example's attractors, when guided_plan was given several
+//    examples (closest first; AGP passes up to AgpSettings::max_examples), else it stays
+//    uniform. Without skip_blocked (the thesis literal: one example) a tree whose first
+//    attractor is blocked, e.g. by an obstacle that moved since the example, keeps sampling
+//    uniformly for the rest of the query and the example's later attractors are never used.
+//    On the thesis scenes most of the long queries were such (docs/agp.md gives the
+//    measurements behind 32 iterations and 3 examples).
 //  * Line 21, "closest node to a1 in T1", is kept incrementally: trees only grow, so only new
 //    nodes can come closer; it is recomputed by one nearest-neighbour query when the attractor
 //    changes (or nodes are pruned). Same result as a query per iteration.
@@ -51,6 +54,7 @@
 // Found paths are re-validated at the fine resolution and post-processed as RRT-Connect's
 // (agp/planning/tree_search.hpp); the raw path is kept for attractor extraction (thesis 2.4).
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -120,6 +124,7 @@ struct TreeGuide {
   std::size_t current = 0;         // index in targets; == targets.size() when exhausted
   double radius = 0.0;             // radius1 of Algorithm 2 for this tree
   std::uint64_t uniform_left = 0;  // skip_blocked: uniform iterations before a1 is given up
+  std::size_t example = 0;         // index of the example whose attractors these are
   double best_sq = std::numeric_limits<double>::infinity();  // line 21, squared
 
   bool active() const { return current < targets.size(); }
@@ -128,10 +133,13 @@ struct TreeGuide {
 
 }  // namespace internal
 
-// Algorithm 2. `attractors` holds k configurations of the space (a Path used as a list).
+// Algorithm 2. `examples` holds the attractor lists of one or more examples, closest first
+// (each a Path used as a list of configurations); a tree moves on to the next example once it
+// has given up the last target of the current one (skip_blocked, see above). One list is the
+// thesis's Algorithm 2.
 template <Space S, ValidityChecker C, class NN>
 PlannerResult guided_plan(const S& space, C& checker, ConfigView start, ConfigView goal,
-                          const Path& attractors, const GuidedPlanningSettings& settings,
+                          std::span<const Path> examples, const GuidedPlanningSettings& settings,
                           PlannerWorkspace<NN>& ws) {
   const PlannerSettings& ps = settings.planner;
   QueryRecorder<C> rec(checker, ps.seed);
@@ -141,38 +149,56 @@ PlannerResult guided_plan(const S& space, C& checker, ConfigView start, ConfigVi
     if (!p.empty()) return rec.fail(PlanStatus::kInvalidInput, "invalid settings: " + p);
   }
   // Line 2: no attractors, plain RRT-Connect (which validates the query itself).
-  if (attractors.empty()) return rrt_connect(space, checker, start, goal, ps, ws);
+  const auto has_attractors = [](const Path& p) { return !p.empty(); };
+  if (std::none_of(examples.begin(), examples.end(), has_attractors))
+    return rrt_connect(space, checker, start, goal, ps, ws);
 
   if (auto bad = check_query(space, checker, start, goal, ps, message))
     return rec.fail(*bad, std::move(message));
   const auto nq = static_cast<std::size_t>(space.nq());
-  if (attractors.nq() != nq) {
-    std::ostringstream os;
-    os << "attractors have " << attractors.nq() << " values, the space " << nq;
-    return rec.fail(PlanStatus::kInvalidInput, os.str());
-  }
-  for (std::size_t i = 0; i < attractors.size(); ++i) {
-    if (!space.is_finite(attractors[i]) || !space.within_limits(attractors[i])) {
+  for (std::size_t e = 0; e < examples.size(); ++e) {
+    const Path& attractors = examples[e];
+    if (attractors.empty()) continue;
+    if (attractors.nq() != nq) {
       std::ostringstream os;
-      os << "attractor " << i << " is not finite or out of the joint limits";
+      os << "attractors of example " << e << " have " << attractors.nq() << " values, the space "
+         << nq;
       return rec.fail(PlanStatus::kInvalidInput, os.str());
+    }
+    for (std::size_t i = 0; i < attractors.size(); ++i) {
+      if (!space.is_finite(attractors[i]) || !space.within_limits(attractors[i])) {
+        std::ostringstream os;
+        os << "attractor " << i << " of example " << e
+           << " is not finite or out of the joint limits";
+        return rec.fail(PlanStatus::kInvalidInput, os.str());
+      }
     }
   }
 
   // Lines 3-6: the start tree aims at the first attractor, the goal tree at the last; radii 0.
+  // A tree's targets are its example's attractors in its order, then (kOtherRoot) the other
+  // tree's root.
   internal::TreeGuide guide[2];
-  for (int t = 0; t < 2; ++t) {
-    guide[t].targets.reset(nq);
-    guide[t].targets.reserve(attractors.size() + 1);
-  }
-  for (std::size_t i = 0; i < attractors.size(); ++i) {
-    guide[0].targets.push_back(attractors[i]);
-    guide[1].targets.push_back(attractors[attractors.size() - 1 - i]);
-  }
-  if (settings.after_last == AfterLastAttractor::kOtherRoot) {
-    guide[0].targets.push_back(goal);
-    guide[1].targets.push_back(start);
-  }
+  const auto load_example = [&](int t, std::size_t e) {
+    internal::TreeGuide& tg = guide[t];
+    const Path& attractors = examples[e];
+    tg.example = e;
+    tg.current = 0;
+    tg.radius = 0.0;
+    tg.targets.reset(nq);
+    tg.targets.reserve(attractors.size() + 1);
+    for (std::size_t i = 0; i < attractors.size(); ++i)
+      tg.targets.push_back(attractors[t == 0 ? i : attractors.size() - 1 - i]);
+    if (settings.after_last == AfterLastAttractor::kOtherRoot)
+      tg.targets.push_back(t == 0 ? goal : start);
+  };
+  // The next example with attractors after e (examples.size() if none).
+  const auto next_example = [&](std::size_t e) {
+    do ++e;
+    while (e < examples.size() && examples[e].empty());
+    return e;
+  };
+  for (int t = 0; t < 2; ++t) load_example(t, next_example(static_cast<std::size_t>(-1)));
 
   const double fine_resolution = ps.validation.fine_resolution(checker);
   const double threshold2_sq = settings.threshold2 * settings.threshold2;
@@ -208,6 +234,7 @@ PlannerResult guided_plan(const S& space, C& checker, ConfigView start, ConfigVi
   auto next_attractor = [&](internal::TreeGuide& tg, int t) {
     ++tg.current;
     tg.radius = 0.0;
+    if (!tg.active()) tg.uniform_left = settings.blocked_uniform_iterations;
     tg.best_sq =
         tg.active() ? ws.nearest[t].nearest(ws.trees[t], tg.attractor()).distance_squared : kInf;
   };
@@ -231,12 +258,21 @@ PlannerResult guided_plan(const S& space, C& checker, ConfigView start, ConfigVi
   for (; !deadline.expired(iteration); ++iteration, t1 = 1 - t1) {
     const int t2 = 1 - t1;
     internal::TreeGuide& g = guide[t1];
-    if (settings.skip_blocked && g.radius == kInf && g.current + 1 < g.targets.size()) {
-      if (g.uniform_left == 0) {
+    if (settings.skip_blocked && (g.radius == kInf || !g.active())) {
+      // Give a blocked attractor up (see the top); past the last target, the next example.
+      const bool last = g.current + 1 >= g.targets.size();
+      const std::size_t e = next_example(g.example);
+      if (last && e >= examples.size()) {
+        // Nothing left to give it up for: this tree stays uniform.
+      } else if (g.uniform_left > 0) {
+        --g.uniform_left;
+      } else if (!last) {
         ++stats.attractor_skips;
         next_attractor(g, t1);
       } else {
-        --g.uniform_left;
+        ++stats.examples_switched;
+        load_example(t1, e);
+        g.best_sq = ws.nearest[t1].nearest(ws.trees[t1], g.attractor()).distance_squared;
       }
     }
     // Line 8: c_rand <- SAMPLE(a1, radius1).
@@ -325,6 +361,15 @@ PlannerResult guided_plan(const S& space, C& checker, ConfigView start, ConfigVi
   }
   rec.end_search(ws, iteration);
   return rec.timeout();  // line 28
+}
+
+// One example's attractors: Algorithm 2 as the thesis writes it.
+template <Space S, ValidityChecker C, class NN>
+PlannerResult guided_plan(const S& space, C& checker, ConfigView start, ConfigView goal,
+                          const Path& attractors, const GuidedPlanningSettings& settings,
+                          PlannerWorkspace<NN>& ws) {
+  return guided_plan(space, checker, start, goal, std::span<const Path>(&attractors, 1), settings,
+                     ws);
 }
 
 template <Space S, ValidityChecker C>

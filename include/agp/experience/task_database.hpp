@@ -76,9 +76,11 @@ class TaskIndex {
   int embedding_dimension() const { return m_; }  // m, per configuration
 
   // DBPICKTASK: the example with the smallest dist(T, T') <= settings.max_distance (ties: the
-  // smaller id). Thread-safe against other const calls.
+  // smaller id), leaving out the record indices in `exclude` (the examples already taken when
+  // AGP asks for the next closest one). Thread-safe against other const calls.
   ExampleMatch pick(ConfigView c_init, ConfigView c_goal, const LocalObstacles& obstacles,
-                    const TaskComparisonSettings& settings) const;
+                    const TaskComparisonSettings& settings,
+                    std::span<const std::ptrdiff_t> exclude = {}) const;
 
  private:
   // The obstacle centres of the tasks under a node in one local frame, covered by up to
@@ -205,8 +207,9 @@ class TaskDatabase {
   double background_write_s() const;
 
   ExampleMatch pick(ConfigView c_init, ConfigView c_goal, const LocalObstacles& obstacles,
-                    const TaskComparisonSettings& settings) const {
-    return index_.pick(c_init, c_goal, obstacles, settings);
+                    const TaskComparisonSettings& settings,
+                    std::span<const std::ptrdiff_t> exclude = {}) const {
+    return index_.pick(c_init, c_goal, obstacles, settings, exclude);
   }
 
   const TaskIndex& index() const { return index_; }
