@@ -50,4 +50,4 @@ tasks:
 # similarity threshold is the one setting worth tuning per scene: docs/benchmarks.md's
 # threshold block sweeps it on every thesis scene and docs/agp.md reads the sweep.
 agp:
-  max_distance: 8
+  max_distance: 16

@@ -131,8 +131,8 @@ TEST(ShippedScenarios, AgpSettingsApply) {
     EXPECT_NO_THROW(settings.validate());
   }
   const std::map<std::string, double> tuned = {{"thesis_a", 2.0},
-                                               {"thesis_b", 8.0},
-                                               {"thesis_c", 8.0},
+                                               {"thesis_b", 16.0},
+                                               {"thesis_c", 16.0},
                                                {"thesis_d", 16.0},
                                                {"unstructured", 2.0}};
   for (const auto& [name, max_distance] : tuned) {
