@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <utility>
 #include <vector>
 
 #include "agp/planning/rrt_connect.hpp"
@@ -247,6 +248,14 @@ void expect_fewer_iterations(std::vector<std::uint64_t> a, std::vector<std::uint
   EXPECT_LT(a.back(), b.back());
 }
 
+// Two waypoints of the World's passage: in front of the gap and behind it, aligned with it (the
+// straight segment between them is collision-free).
+std::pair<std::vector<double>, std::vector<double>> gap_waypoints() {
+  std::vector<double> entrance = test::config(7, 0.4, 0.25), exit = test::config(7, 0.6, 0.25);
+  for (std::size_t i = 1; i <= 3; ++i) entrance[i] = exit[i] = 0.5;
+  return {entrance, exit};
+}
+
 // Each tree's first attractor lies inside the wall, away from the gap (an example whose
 // obstacles were elsewhere); the next ones lead through the gap. With skip_blocked a tree gives
 // its blocked attractor up after blocked_uniform_iterations uniform iterations and follows the
@@ -254,8 +263,7 @@ void expect_fewer_iterations(std::vector<std::uint64_t> a, std::vector<std::uint
 // for the rest of the query (RRT-Connect through the narrow passage), and never skips.
 TEST(GuidedPlanning, BlockedAttractorIsGivenUpForTheNextOne) {
   World w;
-  std::vector<double> entrance = test::config(7, 0.4, 0.25), exit = test::config(7, 0.6, 0.25);
-  for (std::size_t i = 1; i <= 3; ++i) entrance[i] = exit[i] = 0.5;
+  const auto [entrance, exit] = gap_waypoints();
   Path attractors(7);
   attractors.push_back(test::config(7, 0.5, 0.2));  // in the wall: the start tree's first
   attractors.push_back(entrance);
@@ -290,8 +298,7 @@ TEST(GuidedPlanning, BlockedAttractorIsGivenUpForTheNextOne) {
 // the first example alone the trees end as plain RRT-Connect through the narrow passage.
 TEST(GuidedPlanning, ATreeMovesOnToTheNextExample) {
   World w;
-  std::vector<double> entrance = test::config(7, 0.4, 0.25), exit = test::config(7, 0.6, 0.25);
-  for (std::size_t i = 1; i <= 3; ++i) entrance[i] = exit[i] = 0.5;
+  const auto [entrance, exit] = gap_waypoints();
   Path examples[2] = {Path(7), Path(7)};
   examples[0].push_back(test::config(7, 0.5, 0.2));
   examples[0].push_back(test::config(7, 0.5, 0.8));

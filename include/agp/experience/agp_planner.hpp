@@ -222,7 +222,7 @@ AgpResult AgpPlanner::plan(C& checker, const Environment& environment, ConfigVie
     result.pick_time_s = seconds_since(t0);
   }
 
-  // Line 2: GUIDEDPLANNING (plain RRT-Connect when attractors_ is empty).
+  // Line 2: GUIDEDPLANNING (plain RRT-Connect when no example was picked).
   result.plan =
       guided_plan(cs, checker, start, goal, std::span<const Path>(examples_.data(), picked_.size()),
                   planning, workspace_);

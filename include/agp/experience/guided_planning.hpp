@@ -175,9 +175,18 @@ PlannerResult guided_plan(const S& space, C& checker, ConfigView start, ConfigVi
     }
   }
 
+  const double fine_resolution = ps.validation.fine_resolution(checker);
+  const double threshold2_sq = settings.threshold2 * settings.threshold2;
+  const double kInf = std::numeric_limits<double>::infinity();
+  const Deadline deadline(ps.time_limit_s, ps.max_iterations);
+  Rng rng(ps.seed);
+  ws.reset(space, start, goal, ps.reserve_nodes);
+  PlannerStats& stats = rec.result().stats;
+  const auto& metric = ws.nearest[0].metric();  // squared space distance
+
   // Lines 3-6: the start tree aims at the first attractor, the goal tree at the last; radii 0.
   // A tree's targets are its example's attractors in its order, then (kOtherRoot) the other
-  // tree's root.
+  // tree's root; best_sq is line 21's distance for the first of them.
   internal::TreeGuide guide[2];
   const auto load_example = [&](int t, std::size_t e) {
     internal::TreeGuide& tg = guide[t];
@@ -191,6 +200,7 @@ PlannerResult guided_plan(const S& space, C& checker, ConfigView start, ConfigVi
       tg.targets.push_back(attractors[t == 0 ? i : attractors.size() - 1 - i]);
     if (settings.after_last == AfterLastAttractor::kOtherRoot)
       tg.targets.push_back(t == 0 ? goal : start);
+    tg.best_sq = ws.nearest[t].nearest(ws.trees[t], tg.attractor()).distance_squared;
   };
   // The next example with attractors after e (examples.size() if none).
   const auto next_example = [&](std::size_t e) {
@@ -199,17 +209,6 @@ PlannerResult guided_plan(const S& space, C& checker, ConfigView start, ConfigVi
     return e;
   };
   for (int t = 0; t < 2; ++t) load_example(t, next_example(static_cast<std::size_t>(-1)));
-
-  const double fine_resolution = ps.validation.fine_resolution(checker);
-  const double threshold2_sq = settings.threshold2 * settings.threshold2;
-  const double kInf = std::numeric_limits<double>::infinity();
-  const Deadline deadline(ps.time_limit_s, ps.max_iterations);
-  Rng rng(ps.seed);
-  ws.reset(space, start, goal, ps.reserve_nodes);
-  PlannerStats& stats = rec.result().stats;
-  const auto& metric = ws.nearest[0].metric();  // squared space distance
-  for (int t = 0; t < 2; ++t)
-    guide[t].best_sq = ws.nearest[t].nearest(ws.trees[t], guide[t].attractor()).distance_squared;
   const ConfigSpan c_rand(ws.q_sample);
   const ConfigSpan q_new(ws.q_new);
   NodeIndex failed_pair[2] = {kNoParent, kNoParent};  // last pair (start tree, goal tree) failed
@@ -272,7 +271,6 @@ PlannerResult guided_plan(const S& space, C& checker, ConfigView start, ConfigVi
       } else {
         ++stats.examples_switched;
         load_example(t1, e);
-        g.best_sq = ws.nearest[t1].nearest(ws.trees[t1], g.attractor()).distance_squared;
       }
     }
     // Line 8: c_rand <- SAMPLE(a1, radius1).
