@@ -5,8 +5,11 @@
 # 1.98 (three compartments 34 cm tall), a divider splitting the middle compartment, and six
 # books (20 x 4 x 22 cm) standing at the outer ends of the compartments. Each task starts where
 # the previous one ended (task 0: resting posture) and its goal is a wrist target, drawn in one
-# of the four (sub)compartments, with the book upright and the fingers pointing into the shelf
-# (within 1 rad), solved by IK: the book must come out of one compartment and go into another.
+# of the four (sub)compartments (in the left half of the middle compartment only 6-13 cm left of
+# the divider: farther left the right hand cannot point straight in at shoulder height, and its
+# 11 cm wide palm must clear the divider and the book slid in), with the book upright and the
+# fingers pointing into the shelf (within 1 rad), solved by IK: the book must come out of one
+# compartment and go into another.
 # Between tasks the shelf shifts by up to 3/5 cm and turns by up to 0.08 rad, and the books
 # slide up to 8 cm towards the middle (redrawn until clear of the start).
 #
@@ -66,14 +69,14 @@ tasks:
          orientation: {rpy: [0, 0, 1.5708]}, orientation_tolerance: 1.0, max_attempts: 2000}
       - {kind: ee_target, frame: shelf, position: {min: [0.0, -0.25, 1.40], max: [0.08, -0.08, 1.48]},
          orientation: {rpy: [0, 0, 1.5708]}, orientation_tolerance: 1.0, max_attempts: 2000}
-      - {kind: ee_target, frame: shelf, position: {min: [0.0,  0.08, 1.40], max: [0.08,  0.25, 1.48]},
-         orientation: {rpy: [0, 0, 1.5708]}, orientation_tolerance: 1.0, max_attempts: 2000}
+      - {kind: ee_target, frame: shelf, position: {min: [0.0,  0.06, 1.40], max: [0.08,  0.13, 1.48]},
+         orientation: {rpy: [0, 0, 1.5708]}, orientation_tolerance: 1.0, max_attempts: 20000}
       - {kind: ee_target, frame: shelf, position: {min: [0.0, -0.20, 1.76], max: [0.08,  0.20, 1.84]},
          orientation: {rpy: [0, 0, 1.5708]}, orientation_tolerance: 1.0, max_attempts: 2000}
   obstacle_motion:
     - {frame: shelf, translation: {x: [-0.03, 0.03], y: [-0.05, 0.05]}, yaw: [-0.08, 0.08], keep_free: [start], max_attempts: 1000}
-    - {obstacles: [book_0a, book_1a, book_2a], translation_frame: shelf, translation: {y: [0.0, 0.08]}, keep_free: [start], max_attempts: 1000}
-    - {obstacles: [book_0b, book_1b, book_2b], translation_frame: shelf, translation: {y: [-0.08, 0.0]}, keep_free: [start], max_attempts: 1000}
+    - {obstacles: [book_0a, book_1a, book_2a], translation_frame: shelf, translation: {y: [0.0, 0.08]}, keep_free: [start], max_attempts: 100000}
+    - {obstacles: [book_0b, book_1b, book_2b], translation_frame: shelf, translation: {y: [-0.08, 0.0]}, keep_free: [start], max_attempts: 100000}
 
 # AGP settings tuned for this scene (the keys of agp bench --agp; docs/scenarios.md). The
 # similarity threshold is the one setting worth tuning per scene: docs/benchmarks.md's

@@ -5,8 +5,9 @@
 # On the table, three objects move at random between tasks: an upright screen (28 x 3 x 35 cm)
 # between the right and the left half, a box (15 x 12 x 18 cm) at the far right and a stack of
 # books (18 x 14 x 14 cm) at the back left. Each task starts where the previous one ended (task
-# 0: resting posture) and its goal is a wrist target 13-17 cm above the top on the right or the
-# left half, with the book upright and the fingers pointing forward (within 1 rad), solved by
+# 0: resting posture) and its goal is a wrist target 18-22 cm above the top on the right or the
+# left half (the hand passes over the box and the stack; the book's bottom 8-12 cm above the
+# top), with the book upright and the fingers pointing forward (within 1 rad), solved by
 # IK: going from one half to the other the book must pass over or in front of the screen, under
 # the hutch. The table shifts by up to 3/5 cm and turns by up to 0.08 rad; the screen moves up to
 # 8 cm and turns up to 0.3 rad, the box and the stack up to 15 cm and 0.5 rad (all redrawn until
@@ -64,9 +65,9 @@ tasks:
   goal:
     kind: choice          # the right or the left half of the table, then a wrist target there
     options:
-      - {kind: ee_target, frame: table, position: {min: [0.05, -0.30, 1.08], max: [0.25, -0.12, 1.12]},
+      - {kind: ee_target, frame: table, position: {min: [0.05, -0.30, 1.13], max: [0.25, -0.12, 1.17]},
          orientation: {rpy: [0, 0, 1.5708]}, orientation_tolerance: 1.0, max_attempts: 2000}
-      - {kind: ee_target, frame: table, position: {min: [0.05,  0.04, 1.08], max: [0.25,  0.22, 1.12]},
+      - {kind: ee_target, frame: table, position: {min: [0.05,  0.04, 1.13], max: [0.25,  0.22, 1.17]},
          orientation: {rpy: [0, 0, 1.5708]}, orientation_tolerance: 1.0, max_attempts: 2000}
   obstacle_motion:
     - {frame: table, translation: {x: [-0.03, 0.03], y: [-0.05, 0.05]}, yaw: [-0.08, 0.08], keep_free: [start], max_attempts: 1000}
