@@ -322,7 +322,17 @@ struct TaskIndex::Query {
   const double* obstacles_xyz;  // init-frame obstacles, then goal-frame ones
   std::size_t num_init, num_goal;
   const TaskComparisonSettings* settings;
-  std::span<const std::ptrdiff_t> exclude;  // record indices not to answer
+};
+
+// The k closest tasks found so far, closest first, and the search's statistics.
+struct TaskIndex::Nearest {
+  ExampleMatch* match;  // k slots; [0, count) hold the answers so far
+  std::size_t k = 1, count = 0;
+  double limit = 0.0;  // the similarity threshold (max_distance)
+  std::size_t scanned = 0, evaluated = 0, visited_nodes = 0;
+  // What a task's total must not exceed to enter: the k-th best so far, or the threshold. Nodes
+  // and tasks are pruned against it.
+  double bound() const { return count < k ? limit : match[k - 1].distance.total; }
 };
 
 int TaskIndex::build_node(std::vector<std::uint32_t>& order, const std::vector<double>& points,
@@ -417,7 +427,7 @@ double TaskIndex::node_obstacle_bound(int node, const Query& q) const {
                      s.missing_obstacle_cost));
 }
 
-void TaskIndex::scan(const Slots& slots, std::size_t slot, const Query& q, ExampleMatch& best,
+void TaskIndex::scan(const Slots& slots, std::size_t slot, const Query& q, Nearest& best,
                      double config_bound) const {
   const TaskComparisonSettings& s = *q.settings;
   if (std::isnan(config_bound)) {  // not given: from the double embedding
@@ -429,7 +439,7 @@ void TaskIndex::scan(const Slots& slots, std::size_t slot, const Query& q, Examp
     config_bound = s.h1 * (std::sqrt(config_point_gap2(p, q.z, plain, balls)) +
                            std::sqrt(config_point_gap2(p + mm, q.z + mm, plain, balls)) -
                            2.0 * kBoundAbsoluteSlack);
-    if (config_bound * (1.0 - kBoundRelativeSlack) > best.distance.total) return;
+    if (config_bound * (1.0 - kBoundRelativeSlack) > best.bound()) return;
   }
 
   // The obstacle term is exact and cheap (a few obstacles a frame): take it before the metric.
@@ -441,10 +451,7 @@ void TaskIndex::scan(const Slots& slots, std::size_t slot, const Query& q, Examp
                                  s.missing_obstacle_cost) +
               obstacle_term_flat(q.obstacles_xyz + 3 * q.num_init, q.num_goal, xyz + 3 * ob[1],
                                  ob[2] - ob[1], s.missing_obstacle_cost));
-  if ((config_bound + d.obstacles) * (1.0 - kBoundRelativeSlack) > best.distance.total) return;
-  if (std::find(q.exclude.begin(), q.exclude.end(),
-                static_cast<std::ptrdiff_t>(slots.task[slot])) != q.exclude.end())
-    return;
+  if ((config_bound + d.obstacles) * (1.0 - kBoundRelativeSlack) > best.bound()) return;
 
   const auto nq = static_cast<std::size_t>(nq_);
   const double* c = slots.config.data() + slot * 2 * nq;
@@ -452,23 +459,31 @@ void TaskIndex::scan(const Slots& slots, std::size_t slot, const Query& q, Examp
   d.init = s.h1 * space_.distance(q.c_init, ConfigView(c, nq));
   d.goal = s.h1 * space_.distance(q.c_goal, ConfigView(c + nq, nq));
   d.total = d.init + d.goal + d.obstacles;  // the order of task_distance: same rounding
-  if (!(d.total <= best.distance.total)) return;
-  const std::uint32_t task = slots.task[slot];
-  const TaskRecord& r = records_[task];
-  if (best.index >= 0 && d.total == best.distance.total) {
-    // Ties: the smaller id, then the earlier entry (as pick_example_linear).
-    const TaskRecord& b = records_[static_cast<std::size_t>(best.index)];
-    if (r.id > b.id || (r.id == b.id && static_cast<std::ptrdiff_t>(task) > best.index)) return;
-  }
-  best.index = static_cast<std::ptrdiff_t>(task);
-  best.id = r.id;
-  best.distance = d;
+  if (!(d.total <= best.bound())) return;
+  const auto task = static_cast<std::ptrdiff_t>(slots.task[slot]);
+  const std::int64_t id = records_[slots.task[slot]].id;
+  // Its place in the answers; ties: the smaller id, then the earlier entry (as
+  // pick_example_linear), so the i-th answer is what a pick leaving out the first i - 1 gives.
+  const auto precedes = [&](const ExampleMatch& m) {
+    if (d.total != m.distance.total) return d.total < m.distance.total;
+    if (id != m.id) return id < m.id;
+    return task < m.index;
+  };
+  std::size_t pos = best.count;
+  while (pos > 0 && precedes(best.match[pos - 1])) --pos;
+  if (pos >= best.k) return;  // ties the k-th and loses
+  for (std::size_t j = std::min(best.count, best.k - 1); j > pos; --j)
+    best.match[j] = best.match[j - 1];
+  best.match[pos].index = task;
+  best.match[pos].id = id;
+  best.match[pos].distance = d;
+  best.count = std::min(best.count + 1, best.k);
 }
 
 // The tasks of one leaf: the configuration bound for all of them in float, coordinate by
 // coordinate (the loops over tasks vectorise), then scan() for those it does not prune.
 void TaskIndex::scan_leaf(std::uint32_t begin, std::uint32_t end, const Query& q,
-                          ExampleMatch& best) const {
+                          Nearest& best) const {
   constexpr std::uint32_t kChunk = 64;
   const std::size_t n = indexed_;
   const auto plain = static_cast<std::size_t>(plain_), balls = static_cast<std::size_t>(balls_);
@@ -509,22 +524,37 @@ void TaskIndex::scan_leaf(std::uint32_t begin, std::uint32_t end, const Query& q
           std::sqrt(static_cast<double>(acc[0][t])) + std::sqrt(static_cast<double>(acc[1][t]));
       const double bound = s.h1 * (sum * (1.0 - q.float_rslack) - 2.0 * q.float_slack);
       ++best.scanned;
-      if (bound * (1.0 - kBoundRelativeSlack) > best.distance.total) continue;
+      if (bound * (1.0 - kBoundRelativeSlack) > best.bound()) continue;
       scan(tree_, c + t, q, best, bound);
     }
   }
 }
 
 ExampleMatch TaskIndex::pick(ConfigView c_init, ConfigView c_goal, const LocalObstacles& obstacles,
-                             const TaskComparisonSettings& settings,
-                             std::span<const std::ptrdiff_t> exclude) const {
+                             const TaskComparisonSettings& settings) const {
+  ExampleMatch best;
+  const std::size_t found = search(c_init, c_goal, obstacles, settings, 1, &best);
+  if (found == 0) best.distance = TaskDistance{0, 0, 0, std::numeric_limits<double>::infinity()};
+  return best;
+}
+
+void TaskIndex::pick_nearest(ConfigView c_init, ConfigView c_goal, const LocalObstacles& obstacles,
+                             const TaskComparisonSettings& settings, std::size_t k,
+                             std::vector<ExampleMatch>& out) const {
+  AGP_DEMAND(k >= 1, "task query: k must be at least 1, got " << k);
+  out.assign(std::min(k, std::max<std::size_t>(records_.size(), 1)), ExampleMatch{});
+  out.resize(search(c_init, c_goal, obstacles, settings, out.size(), out.data()));
+}
+
+std::size_t TaskIndex::search(ConfigView c_init, ConfigView c_goal, const LocalObstacles& obstacles,
+                              const TaskComparisonSettings& settings, std::size_t k,
+                              ExampleMatch* out) const {
   settings.validate();
   AGP_DEMAND(static_cast<int>(c_init.size()) == nq_,
              "task query: c_init has " << c_init.size() << " values, the space has nq = " << nq_);
   AGP_DEMAND(static_cast<int>(c_goal.size()) == nq_,
              "task query: c_goal has " << c_goal.size() << " values, the space has nq = " << nq_);
-  ExampleMatch best;
-  best.distance.total = settings.max_distance;
+  Nearest best{out, k, 0, settings.max_distance};
   if (!records_.empty()) {
     // Query workspace: embedding (2m), then the obstacles flat (3 per obstacle).
     const std::size_t dim = 2 * static_cast<std::size_t>(m_);
@@ -532,10 +562,10 @@ ExampleMatch TaskIndex::pick(ConfigView c_init, ConfigView c_goal, const LocalOb
     std::vector<double> work(dim + 3 * num_obstacles);
     embed(c_init, work.data());
     embed(c_goal, work.data() + m_);
-    std::size_t k = dim;
+    std::size_t at = dim;
     for (const auto* list : {&obstacles.init, &obstacles.goal})
       for (const LocalObstacle& o : *list)
-        for (int j = 0; j < 3; ++j) work[k++] = o.p_FO[j];
+        for (int j = 0; j < 3; ++j) work[at++] = o.p_FO[j];
     // The float bound's slack: rounding each coordinate to float moves it by at most
     // |x| 2^-24, so a half's distance by at most sqrt(m) 2 max|x| 2^-24 (taken 4x); float
     // arithmetic adds a relative error below (m + 4) 2^-24 (taken 4x, plus 1e-6).
@@ -547,8 +577,7 @@ ExampleMatch TaskIndex::pick(ConfigView c_init, ConfigView c_goal, const LocalOb
     const double float_rslack = static_cast<double>(m_ + 4) * 0x1p-22 + 1e-6;
     const Query q{
         work.data(), z_f.data(),        float_slack,           float_rslack,          c_init,
-        c_goal,      work.data() + dim, obstacles.init.size(), obstacles.goal.size(), &settings,
-        exclude};
+        c_goal,      work.data() + dim, obstacles.init.size(), obstacles.goal.size(), &settings};
 
     // Unindexed tasks first (the most recent ones), then best-first over the tree: the node of
     // smallest bound is opened next, and the search ends when that bound exceeds the best total.
@@ -570,7 +599,7 @@ ExampleMatch TaskIndex::pick(ConfigView c_init, ConfigView c_goal, const LocalOb
       const auto push = [&](int node, double parent_bound) {
         const double config = node_config_bound(node, q);
         const double b = std::max(parent_bound, config * (1.0 - kBoundRelativeSlack));
-        if (b > best.distance.total) return;
+        if (b > best.bound()) return;
         heap.push_back({b, config, node, false});
         std::push_heap(heap.begin(), heap.end());
       };
@@ -579,12 +608,12 @@ ExampleMatch TaskIndex::pick(ConfigView c_init, ConfigView c_goal, const LocalOb
         std::pop_heap(heap.begin(), heap.end());
         Entry e = heap.back();
         heap.pop_back();
-        if (e.bound > best.distance.total) break;
+        if (e.bound > best.bound()) break;
         if (!e.full) {
           e.bound = std::max(
               e.bound, (e.config + node_obstacle_bound(e.node, q)) * (1.0 - kBoundRelativeSlack));
           e.full = true;
-          if (e.bound > best.distance.total) continue;
+          if (e.bound > best.bound()) continue;
           if (!heap.empty() && e.bound > heap.front().bound) {
             heap.push_back(e);
             std::push_heap(heap.begin(), heap.end());
@@ -602,8 +631,17 @@ ExampleMatch TaskIndex::pick(ConfigView c_init, ConfigView c_goal, const LocalOb
       }
     }
   }
-  if (!best.found()) best.distance = TaskDistance{0, 0, 0, std::numeric_limits<double>::infinity()};
-  return best;
+  for (std::size_t i = 0; i < best.count; ++i) {
+    out[i].scanned = best.scanned;
+    out[i].evaluated = best.evaluated;
+    out[i].visited_nodes = best.visited_nodes;
+  }
+  if (best.count == 0) {  // the statistics of a search that found nothing
+    out[0].scanned = best.scanned;
+    out[0].evaluated = best.evaluated;
+    out[0].visited_nodes = best.visited_nodes;
+  }
+  return best.count;
 }
 
 // ============================================================================ SQLite

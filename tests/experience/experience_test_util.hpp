@@ -103,7 +103,8 @@ inline TaskRecord random_task(Rng& rng, int num_attractors, int max_obstacles) {
   r.c_goal = random_arm_config(rng);
   for (int a = 0; a < num_attractors; ++a) {
     const VecX q = random_arm_config(rng);
-    r.attractors.insert(r.attractors.end(), q.data(), q.data() + q.size());
+    for (Eigen::Index j = 0; j < q.size(); ++j)
+      r.attractors.push_back(q[j]);  // insert: GCC 12 -Wstringop-overflow false positive
   }
   r.obstacles = random_obstacles(rng, max_obstacles);
   r.scenario = "toy";

@@ -170,19 +170,26 @@ TEST_F(TaskIndexTest, AnswersExactlyAsTheLinearScan) {
         EXPECT_TRUE(bound.found()) << "query " << q;
         EXPECT_LE(bound.distance.total, m.distance.total) << "query " << q;
       }
-      // Leaving the answer out gives the next closest task (AgpPlanner's further examples).
+      // The k closest in one search are the successive linear picks, each leaving out the
+      // answers before it (AgpPlanner's further examples).
       if (m.found() && q % 10 == 0) {
+        std::vector<ExampleMatch> nearest;
+        index.pick_nearest(i, g, obs, s, 4, nearest);
         std::vector<TaskRecord> rest = tasks;
-        rest.erase(rest.begin() + m.index);
-        double next_best = 0;
-        const std::ptrdiff_t next = pick_example_linear(space, i, g, obs, rest, s, &next_best);
-        const std::ptrdiff_t excluded[] = {m.index};
-        const ExampleMatch m2 = index.pick(i, g, obs, s, excluded);
-        ASSERT_EQ(m2.found(), next >= 0) << "query " << q;
-        if (next >= 0) {
-          EXPECT_EQ(m2.id, rest[static_cast<std::size_t>(next)].id) << "query " << q;
-          EXPECT_EQ(m2.distance.total, next_best);
+        std::size_t k = 0;
+        for (; k < 4; ++k) {
+          double d = 0;
+          const std::ptrdiff_t next = pick_example_linear(space, i, g, obs, rest, s, &d);
+          if (next < 0) break;
+          ASSERT_LT(k, nearest.size()) << "query " << q;
+          EXPECT_EQ(nearest[k].id, rest[static_cast<std::size_t>(next)].id) << "query " << q;
+          EXPECT_EQ(nearest[k].distance.total, d) << "query " << q;
+          EXPECT_EQ(tasks[static_cast<std::size_t>(nearest[k].index)].id, nearest[k].id);
+          rest.erase(rest.begin() + next);
         }
+        EXPECT_EQ(nearest.size(), k) << "query " << q;
+        ASSERT_FALSE(nearest.empty());
+        EXPECT_EQ(nearest[0].index, m.index);
       }
       evaluated += m.evaluated;
       ++queries;
@@ -235,12 +242,57 @@ TEST_F(TaskIndexTest, FindsATaskAtDistanceZeroAndRejectsBadQueries) {
   EXPECT_EQ(index.pick(ConfigView(flipped.data(), 6), t.goal(), t.obstacles, {}).index, 57);
   const double five[5] = {};
   EXPECT_THROW(index.pick(ConfigView(five, 5), t.goal(), {}, {}), Error);
+  std::vector<ExampleMatch> none;
+  EXPECT_THROW(index.pick_nearest(t.init(), t.goal(), {}, {}, 0, none), Error);
   TaskRecord bad = tasks[0];
   bad.c_goal.resize(4);
   EXPECT_THROW(index.add(bad), Error);
   bad = tasks[0];
   bad.attractors.push_back(1.0);  // not a multiple of nq
   EXPECT_THROW(index.add(bad), Error);
+}
+
+TEST_F(TaskIndexTest, NearestBreaksTiesByIdAsSuccessivePicks) {
+  // Five copies of one task (ids 9, 3, 7, 5, 1 in insertion order) among others, indexed and
+  // unindexed: the three nearest are the copies of ids 1, 3, 5 at distance 0, as three picks
+  // each leaving out the ones before would answer (pick: the smaller id wins a tie).
+  Rng rng(11);
+  TaskIndex index(space);
+  const TaskRecord copy = random_task(rng, 1, 2);
+  const std::int64_t copy_ids[] = {9, 3, 7, 5, 1};
+  std::int64_t next_id = 100;
+  for (int round = 0; round < 2; ++round) {
+    for (int i = 0; i < 300; ++i) {
+      TaskRecord r = random_task(rng, 1, 2);
+      r.id = next_id++;
+      index.add(r);
+    }
+    if (round == 0) index.rebuild();
+  }
+  for (std::size_t c = 0; c < 5; ++c) {
+    TaskRecord r = copy;
+    r.id = copy_ids[c];
+    if (c < 3)
+      index.add(r);
+    else
+      index.add_unindexed(r);
+  }
+  TaskComparisonSettings s;
+  std::vector<ExampleMatch> nearest;
+  index.pick_nearest(copy.init(), copy.goal(), copy.obstacles, s, 3, nearest);
+  ASSERT_EQ(nearest.size(), 3u);
+  EXPECT_EQ(nearest[0].id, 1);
+  EXPECT_EQ(nearest[1].id, 3);
+  EXPECT_EQ(nearest[2].id, 5);
+  EXPECT_EQ(index.pick(copy.init(), copy.goal(), copy.obstacles, s).id, 1);
+  for (const ExampleMatch& m : nearest) {
+    EXPECT_EQ(index.record(static_cast<std::size_t>(m.index)).id, m.id);
+    EXPECT_NEAR(m.distance.total, 0.0, 1e-7);
+  }
+  // Asked for more than the database holds within max_distance: only those.
+  s.max_distance = 1e-6;
+  index.pick_nearest(copy.init(), copy.goal(), copy.obstacles, s, 8, nearest);
+  EXPECT_EQ(nearest.size(), 5u);
 }
 
 // ---------------------------------------------------------------------------- SQLite

@@ -38,6 +38,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <string>
 #include <string_view>
 #include <utility>
@@ -168,7 +169,7 @@ class AgpPlanner {
   Data data_;
   DefaultWorkspace<ConfigSpace> workspace_;  // reused across queries
   std::vector<Path> examples_;               // the examples' attractors, closest first
-  std::vector<std::ptrdiff_t> picked_;       // their record indices
+  std::vector<ExampleMatch> picked_;         // the examples (line 1), closest first
 };
 
 template <ValidityChecker C>
@@ -189,7 +190,8 @@ AgpResult AgpPlanner::plan(C& checker, const Environment& environment, ConfigVie
   // bound of every distance; when no stored task is within max_distance even then, none is, and
   // the relevant obstacles (two forward kinematics and every obstacle's transform) are not
   // computed (a task that is stored computes them at line 4). Same answer as one pick; this is
-  // what keeps a database that never matches (unstructured tasks) next to free.
+  // what keeps a database that never matches (unstructured tasks) next to free. The second
+  // stage takes the max_examples closest in one search (TaskIndex::pick_nearest).
   LocalObstacles obstacles;
   bool have_obstacles = false;
   const auto compute_obstacles = [&] {
@@ -203,20 +205,22 @@ AgpResult AgpPlanner::plan(C& checker, const Environment& environment, ConfigVie
     result.example = database_.pick(start, goal, LocalObstacles{}, settings_.comparison);
     if (result.example.found()) {
       compute_obstacles();
-      result.example = database_.pick(start, goal, obstacles, settings_.comparison);
-    }
-    ExampleMatch match = result.example;
-    while (match.found()) {
-      const TaskRecord& ex = database_.index().record(static_cast<std::size_t>(match.index));
-      if (picked_.empty()) {
+      database_.pick_nearest(start, goal, obstacles, settings_.comparison, settings_.max_examples,
+                             picked_);
+      if (picked_.empty()) {  // none within max_distance once the obstacles count
+        result.example.index = -1;
+        result.example.id = 0;
+        result.example.distance = TaskDistance{0, 0, 0, std::numeric_limits<double>::infinity()};
+      } else {
+        result.example = picked_.front();
+        const TaskRecord& ex = database_.index().record(static_cast<std::size_t>(picked_[0].index));
         result.example_id = ex.id;
         result.example_attractors = ex.num_attractors();
       }
-      Path& list = examples_[picked_.size()];
-      for (int i = 0; i < ex.num_attractors(); ++i) list.push_back(ex.attractor(i));
-      picked_.push_back(match.index);
-      if (picked_.size() >= settings_.max_examples) break;
-      match = database_.pick(start, goal, obstacles, settings_.comparison, picked_);
+    }
+    for (std::size_t k = 0; k < picked_.size(); ++k) {
+      const TaskRecord& ex = database_.index().record(static_cast<std::size_t>(picked_[k].index));
+      for (int i = 0; i < ex.num_attractors(); ++i) examples_[k].push_back(ex.attractor(i));
     }
     result.examples = static_cast<int>(picked_.size());
     result.pick_time_s = seconds_since(t0);

@@ -28,7 +28,6 @@
 #include <cstdint>
 #include <limits>
 #include <memory>
-#include <span>
 #include <string>
 #include <vector>
 
@@ -76,11 +75,16 @@ class TaskIndex {
   int embedding_dimension() const { return m_; }  // m, per configuration
 
   // DBPICKTASK: the example with the smallest dist(T, T') <= settings.max_distance (ties: the
-  // smaller id), leaving out the record indices in `exclude` (the examples already taken when
-  // AGP asks for the next closest one). Thread-safe against other const calls.
+  // smaller id). Thread-safe against other const calls.
   ExampleMatch pick(ConfigView c_init, ConfigView c_goal, const LocalObstacles& obstacles,
-                    const TaskComparisonSettings& settings,
-                    std::span<const std::ptrdiff_t> exclude = {}) const;
+                    const TaskComparisonSettings& settings) const;
+  // The up to k examples of smallest distance <= settings.max_distance, closest first, ties as
+  // pick() (AgpPlanner's further examples): the i-th is what pick() answers with the first
+  // i - 1 left out, found in one branch and bound pruned against the k-th best so far. Every
+  // entry carries that search's statistics; `out` is resized (no example: empty).
+  void pick_nearest(ConfigView c_init, ConfigView c_goal, const LocalObstacles& obstacles,
+                    const TaskComparisonSettings& settings, std::size_t k,
+                    std::vector<ExampleMatch>& out) const;
 
  private:
   // The obstacle centres of the tasks under a node in one local frame, covered by up to
@@ -116,6 +120,11 @@ class TaskIndex {
     void clear();
   };
   struct Query;
+  struct Nearest;
+  // The search of pick() and pick_nearest(): up to k answers into out[0, k), returns how many.
+  std::size_t search(ConfigView c_init, ConfigView c_goal, const LocalObstacles& obstacles,
+                     const TaskComparisonSettings& settings, std::size_t k,
+                     ExampleMatch* out) const;
   void embed(ConfigView q, double* out) const;
   void append_slot(Slots& slots, std::uint32_t task, const double* point) const;
   int build_node(std::vector<std::uint32_t>& order, const std::vector<double>& points,
@@ -125,9 +134,9 @@ class TaskIndex {
   double node_obstacle_bound(int node, const Query& q) const;
   // One task; `config_bound` is a lower bound of its configuration part already known (NaN:
   // computed here from the double embedding).
-  void scan(const Slots& slots, std::size_t slot, const Query& q, ExampleMatch& best,
+  void scan(const Slots& slots, std::size_t slot, const Query& q, Nearest& best,
             double config_bound) const;
-  void scan_leaf(std::uint32_t begin, std::uint32_t end, const Query& q, ExampleMatch& best) const;
+  void scan_leaf(std::uint32_t begin, std::uint32_t end, const Query& q, Nearest& best) const;
 
   ConfigSpace space_;
   int nq_ = 0;
@@ -207,9 +216,13 @@ class TaskDatabase {
   double background_write_s() const;
 
   ExampleMatch pick(ConfigView c_init, ConfigView c_goal, const LocalObstacles& obstacles,
-                    const TaskComparisonSettings& settings,
-                    std::span<const std::ptrdiff_t> exclude = {}) const {
-    return index_.pick(c_init, c_goal, obstacles, settings, exclude);
+                    const TaskComparisonSettings& settings) const {
+    return index_.pick(c_init, c_goal, obstacles, settings);
+  }
+  void pick_nearest(ConfigView c_init, ConfigView c_goal, const LocalObstacles& obstacles,
+                    const TaskComparisonSettings& settings, std::size_t k,
+                    std::vector<ExampleMatch>& out) const {
+    index_.pick_nearest(c_init, c_goal, obstacles, settings, k, out);
   }
 
   const TaskIndex& index() const { return index_; }
