@@ -25,6 +25,8 @@ struct PlanOptions {
   int task = 0;
   std::uint64_t seed = 0;
   bool seed_given = false;
+  std::uint64_t planner_seed = 0;
+  bool planner_seed_given = false;
   std::string start, goal;  // comma-separated group configurations
   std::string planner = "agp";
   std::string db = kDefaultTaskDatabasePath;
@@ -75,7 +77,9 @@ int run_plan(const PlanOptions& o) {
   po.range = o.range;
   po.db_path = o.db;
   auto planner = make_planner(o.planner, scenario, checker, po);
-  const std::uint64_t task_seed = Rng::derive(seed, static_cast<std::uint64_t>(o.task)).next();
+  const std::uint64_t task_seed =
+      o.planner_seed_given ? o.planner_seed
+                           : Rng::derive(seed, static_cast<std::uint64_t>(o.task)).next();
   QueryOutcome q = planner->solve(task, task_seed);
   const double ee =
       q.status == PlanStatus::kSolved
@@ -88,12 +92,23 @@ int run_plan(const PlanOptions& o) {
   j["scenario"] = scenario.name;
   j["seed"] = seed;
   j["task"] = o.task;
+  j["planner_seed"] = task_seed;
+  // The tool targets the IK solved for (world frame), for ee_target starts and goals.
+  for (const auto& [key, target] :
+       {std::pair{"start_target", &task.start_target}, std::pair{"goal_target", &task.goal_target}})
+    if (target->has_value()) {
+      const Vec3 p = (*target)->translation();
+      const Eigen::Quaterniond r((*target)->linear());
+      j[key] = {{"position", {p.x(), p.y(), p.z()}},
+                {"quaternion_xyzw", {r.x(), r.y(), r.z(), r.w()}}};
+    }
   j["planner"] = o.planner;
   j["status"] = std::string(to_string(q.status));
   j["message"] = q.message;
   j["joints"] = joints;
   j["time_s"] = q.time_s;
   j["collision_checks"] = q.collision_checks;
+  j["search_collision_checks"] = q.search_collision_checks;
   j["nodes"] = q.nodes;
   j["iterations"] = q.iterations;
   j["path_length_joint"] = q.path_length_joint;
@@ -128,6 +143,10 @@ void add_plan_command(CLI::App& app, Runner& run) {
   sub->add_option("--task", o->task, "Task index in the scenario's sequence");
   sub->add_option("--seed", o->seed, "Task sequence seed (default: the scenario's)")
       ->each([o](const std::string&) { o->seed_given = true; });
+  sub->add_option("--planner-seed", o->planner_seed,
+                  "The planner's seed (default: the one `agp bench` gives this task, derived from "
+                  "--seed and --task)")
+      ->each([o](const std::string&) { o->planner_seed_given = true; });
   sub->add_option("--start", o->start,
                   "Start configuration, comma-separated (overrides the task's)");
   sub->add_option("--goal", o->goal, "Goal configuration, comma-separated (overrides the task's)");

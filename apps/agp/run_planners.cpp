@@ -47,6 +47,7 @@ class RrtConnectPlanner final : public QueryPlanner {
     out.status = r.status;
     out.message = r.message;
     out.collision_checks = r.stats.collision_checks;
+    out.search_collision_checks = r.stats.search_collision_checks;
     out.nodes = r.stats.nodes;
     out.iterations = r.stats.iterations;
     out.path_length_joint = r.length;
@@ -122,6 +123,7 @@ class AgpQueryPlanner final : public QueryPlanner {
     out.message = r.plan.message;
     if (!r.db_error.empty()) out.message += (out.message.empty() ? "" : "; ") + r.db_error;
     out.collision_checks = r.plan.stats.collision_checks;
+    out.search_collision_checks = r.plan.stats.search_collision_checks;
     out.nodes = r.plan.stats.nodes;
     out.iterations = r.plan.stats.iterations;
     out.path_length_joint = r.plan.length;

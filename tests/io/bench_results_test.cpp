@@ -7,6 +7,8 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
+#include <string>
+#include <vector>
 
 namespace agp {
 namespace {
@@ -40,6 +42,7 @@ BenchRun make_run() {
     a.status = t == 3 ? PlanStatus::kTimeout : PlanStatus::kSolved;
     a.time_s = 0.001 * (t + 1);
     a.collision_checks = 100 * (t + 1);
+    a.search_collision_checks = 60 * (t + 1);
     a.nodes = 10;
     a.path_length_joint = 2.0;
     a.path_length_ee_m = 0.5;
@@ -92,8 +95,20 @@ TEST(BenchResults, WritesTheFourFilesWithTheDocumentedKeys) {
   std::ifstream csv(dir / "tasks.csv");
   std::string line;
   int lines = 0;
-  while (std::getline(csv, line)) ++lines;
+  std::vector<std::string> rows;
+  while (std::getline(csv, line)) {
+    ++lines;
+    rows.push_back(line);
+  }
   EXPECT_EQ(lines, 1 + 8);
+  ASSERT_FALSE(rows.empty());
+  EXPECT_EQ(rows[0],
+            "planner,task,status,time_s,collision_checks,nodes,iterations,path_length_joint,"
+            "path_length_ee_m,db_entries,used_example,search_collision_checks");
+  // The first agp row: task 0, 100 checks of which 60 by the search, last column.
+  ASSERT_GE(rows.size(), 2u);
+  EXPECT_EQ(rows[1].substr(0, 4), "agp,");
+  EXPECT_EQ(rows[1].substr(rows[1].rfind(',') + 1), "60");
 }
 
 TEST(BenchResults, UnwritableFolderIsAClearError) {

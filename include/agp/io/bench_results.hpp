@@ -18,7 +18,10 @@ struct BenchRecord {
   PlanStatus status = PlanStatus::kTimeout;
   double time_s = 0.0;  // wall time of the whole query (retrieval + planning + learning)
   std::uint64_t collision_checks = 0;  // configurations checked (states + edge samples)
-  std::uint64_t nodes = 0;             // tree vertices (both trees)
+  // Of them, the tree search's (the rest: post-processing and the fine re-validation); 0 for
+  // the OMPL planners, which do not report the split.
+  std::uint64_t search_collision_checks = 0;
+  std::uint64_t nodes = 0;  // tree vertices (both trees)
   std::uint64_t iterations = 0;
   double path_length_joint = 0.0;  // simplified path, in the configuration-space metric
   double path_length_ee_m = 0.0;   // end-effector (tool frame) travel along it, metres
