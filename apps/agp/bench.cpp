@@ -135,6 +135,11 @@ int run_bench(const BenchOptions& o) {
             end_effector_path_length(scenario, checker.space(), q.path, checker.edge_resolution());
       r.db_entries = q.db_entries;
       r.used_example = q.used_example;
+      r.examples = q.examples;
+      r.example_distance = q.example_distance;
+      r.attractor_switches = q.attractor_switches;
+      r.attractor_skips = q.attractor_skips;
+      r.insert_decision = q.insert_decision;
       run.records.push_back(r);
       if (q.status == PlanStatus::kInvalidStart || q.status == PlanStatus::kInvalidGoal ||
           q.status == PlanStatus::kInvalidInput)

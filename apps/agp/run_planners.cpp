@@ -122,13 +122,18 @@ class AgpQueryPlanner final : public QueryPlanner {
     out.status = r.plan.status;
     out.message = r.plan.message;
     if (!r.db_error.empty()) out.message += (out.message.empty() ? "" : "; ") + r.db_error;
-    out.collision_checks = r.plan.stats.collision_checks;
+    out.collision_checks = r.collision_checks();  // attractor extraction's included
     out.search_collision_checks = r.plan.stats.search_collision_checks;
     out.nodes = r.plan.stats.nodes;
     out.iterations = r.plan.stats.iterations;
     out.path_length_joint = r.plan.length;
     out.db_entries = r.db_entries;
     out.used_example = r.guided();
+    out.examples = r.examples;
+    out.example_distance = r.example.distance.total;
+    out.attractor_switches = r.plan.stats.attractor_switches;
+    out.attractor_skips = r.plan.stats.attractor_skips;
+    out.insert_decision = std::string(to_string(r.decision));
     out.raw_path = std::move(r.plan.raw_path);
     out.path = std::move(r.plan.path);
     return out;

@@ -30,6 +30,11 @@ struct QueryOutcome {
   double path_length_joint = 0.0;
   std::uint64_t db_entries = 0;
   bool used_example = false;
+  // AGP only (see BenchRecord).
+  int examples = 0;
+  double example_distance = 0.0;
+  std::uint64_t attractor_switches = 0, attractor_skips = 0;
+  std::string insert_decision;
 };
 
 struct PlannerOptions {

@@ -61,6 +61,13 @@ const AgpSettingKey kAgpSettingKeys[] = {
      [](AgpSettings& s, TaskDatabaseOptions&, double v) {
        s.conciseness.min_search_iterations = static_cast<std::uint64_t>(v);
      }},
+    {"unguided_search_iterations",
+     "conciseness: guided tasks whose search took at least this many iterations are stored (0: "
+     "off)",
+     KeyKind::kWhole, 1e15,
+     [](AgpSettings& s, TaskDatabaseOptions&, double v) {
+       s.conciseness.unguided_search_iterations = static_cast<std::uint64_t>(v);
+     }},
     {"connect_when_uniform",
      "1: uniform-phase iterations are RRT-Connect's (CONNECT, no bridge test), 0: Algorithm 2 "
      "literally",

@@ -245,14 +245,17 @@ void write_bench_outputs(const BenchRun& run, const std::string& dir) {
     const fs::path p = fs::path(dir) / "tasks.csv";
     auto f = open_out(p);
     f << "planner,task,status,time_s,collision_checks,nodes,iterations,path_length_joint,"
-         "path_length_ee_m,db_entries,used_example,search_collision_checks\n";
+         "path_length_ee_m,db_entries,used_example,search_collision_checks,examples,"
+         "example_distance,attractor_switches,attractor_skips,insert_decision\n";
     f << std::setprecision(9);
     for (const auto& name : run.planners)
       for (const auto* r : records_of(run, name))
         f << r->planner << "," << r->task << "," << to_string(r->status) << "," << r->time_s << ","
           << r->collision_checks << "," << r->nodes << "," << r->iterations << ","
           << r->path_length_joint << "," << r->path_length_ee_m << "," << r->db_entries << ","
-          << (r->used_example ? 1 : 0) << "," << r->search_collision_checks << "\n";
+          << (r->used_example ? 1 : 0) << "," << r->search_collision_checks << "," << r->examples
+          << "," << r->example_distance << "," << r->attractor_switches << "," << r->attractor_skips
+          << "," << r->insert_decision << "\n";
     close_out(f, p);
   }
   {

@@ -161,9 +161,17 @@ TEST_F(AgpPlannerTest, SequenceReusesExamplesAndTheDatabaseStaysConcise) {
   for (int i = 0; i < n; ++i) {
     const ToyTask t = make_task(i);
     checker.set_environment(t.env);
+    const std::uint64_t checks0 = checker.collision_checks();
     const AgpResult r = agp.plan(checker, t.env, as_config(t.start), as_config(t.goal), 100 + i);
     ASSERT_TRUE(r.solved()) << "task " << i << ": " << to_string(r.plan.status) << " "
                             << r.plan.message;
+    // Every configuration the query checked is counted: planning's and extraction's.
+    EXPECT_EQ(r.collision_checks(), checker.collision_checks() - checks0) << "task " << i;
+    // Extraction runs for a task the rule would store given attractors: stored, or found to
+    // have none.
+    EXPECT_EQ(r.extract_collision_checks > 0,
+              r.inserted() || r.decision == InsertDecision::kSkippedTrivial)
+        << "task " << i;
     if (i == 0) {
       EXPECT_FALSE(r.guided());
       EXPECT_EQ(r.decision, InsertDecision::kInsertedScratch);
@@ -422,6 +430,20 @@ TEST(InsertionDecision, TheConcisenessRule) {
   c.guided_insert_fraction = 0.5;
   EXPECT_EQ(insertion_decision(true, 100, true, far, 5, true, cmp, c),
             InsertDecision::kSkippedSimilar);
+  // A guided task whose search was long is stored although its example was close.
+  cmp.max_distance = 2.0;
+  c.unguided_search_iterations = 100;
+  EXPECT_EQ(insertion_decision(true, 99, true, near, 5, true, cmp, c),
+            InsertDecision::kSkippedSimilar);
+  EXPECT_EQ(insertion_decision(true, 100, true, near, 5, true, cmp, c),
+            InsertDecision::kInsertedUnguided);
+  EXPECT_EQ(insertion_decision(true, 100, true, far, 5, true, cmp, c),
+            InsertDecision::kInsertedNovel);
+  EXPECT_EQ(insertion_decision(true, 100, true, none, 5, true, cmp, c),
+            InsertDecision::kInsertedScratch);
+  EXPECT_EQ(insertion_decision(true, 100, false, near, 5, true, cmp, c),
+            InsertDecision::kSkippedTrivial);
+  EXPECT_EQ(to_string(InsertDecision::kInsertedUnguided), "inserted_unguided");
   EXPECT_EQ(to_string(InsertDecision::kInsertedNovel), "inserted_novel");
   EXPECT_EQ(to_string(InsertDecision::kSkippedEasy), "skipped_easy");
 }

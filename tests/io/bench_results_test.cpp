@@ -43,6 +43,11 @@ BenchRun make_run() {
     a.time_s = 0.001 * (t + 1);
     a.collision_checks = 100 * (t + 1);
     a.search_collision_checks = 60 * (t + 1);
+    a.examples = 2;
+    a.example_distance = 1.5;
+    a.attractor_switches = 3;
+    a.attractor_skips = 1;
+    a.insert_decision = "skipped_similar";
     a.nodes = 10;
     a.path_length_joint = 2.0;
     a.path_length_ee_m = 0.5;
@@ -104,11 +109,12 @@ TEST(BenchResults, WritesTheFourFilesWithTheDocumentedKeys) {
   ASSERT_FALSE(rows.empty());
   EXPECT_EQ(rows[0],
             "planner,task,status,time_s,collision_checks,nodes,iterations,path_length_joint,"
-            "path_length_ee_m,db_entries,used_example,search_collision_checks");
-  // The first agp row: task 0, 100 checks of which 60 by the search, last column.
+            "path_length_ee_m,db_entries,used_example,search_collision_checks,examples,"
+            "example_distance,attractor_switches,attractor_skips,insert_decision");
+  // The first agp row: task 0, 100 checks of which 60 by the search, two examples.
   ASSERT_GE(rows.size(), 2u);
   EXPECT_EQ(rows[1].substr(0, 4), "agp,");
-  EXPECT_EQ(rows[1].substr(rows[1].rfind(',') + 1), "60");
+  EXPECT_NE(rows[1].find(",0,60,2,1.5,3,1,skipped_similar"), std::string::npos) << rows[1];
 }
 
 TEST(BenchResults, UnwritableFolderIsAClearError) {

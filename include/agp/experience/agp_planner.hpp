@@ -25,11 +25,14 @@
 //     (thesis_d: a third of the tasks need fewer than 20 iterations; unstructured: 90 %);
 //   * a task planned from scratch (no example close enough) is otherwise stored: by construction
 //     it is farther than max_distance from every stored task, so it covers new ground;
-//   * a guided task is stored only when its example was far, i.e. dist(T, T') >
+//   * a guided task is stored when its example was far, i.e. dist(T, T') >
 //     guided_insert_fraction * max_distance (default 0.5): the new task then lies in the outer
-//     half of its example's neighbourhood and gives its own neighbours a closer example. Tasks
-//     close to their example are not stored: their attractors are, largely, the example's
-//     again (they were sampled around them) and would only duplicate it;
+//     half of its example's neighbourhood and gives its own neighbours a closer example;
+//   * a guided task is also stored when its search took at least unguided_search_iterations
+//     iterations: its examples did not guide it (the search was, in effect, from scratch, which
+//     the thesis gives priority), so its own attractors cover a place the stored ones do not;
+//   * other tasks close to their example are not stored: their attractors are, largely, the
+//     example's again (they were sampled around them) and would only duplicate it;
 //   * with max_entries > 0 nothing is stored once the database holds that many tasks.
 // The database therefore grows like a covering of the tasks seen at the scale of max_distance,
 // not like the number of queries (measured in tests/experience/agp_planner_test.cpp and by
@@ -73,6 +76,10 @@ struct ConcisenessSettings {
   // could save at most that search. 20 iterations of the thesis scenes cost about one
   // SQLite insert (~0.1 ms on the benchmark machine); 0 stores every task.
   std::uint64_t min_search_iterations = 20;
+  // Guided tasks whose search took at least this many iterations are stored however close
+  // their example was (0: never on that ground). 300: a long search on the thesis scenes
+  // (AGP's mean there: 60 iterations per task on thesis_d, 600 on thesis_c; docs/agp.md).
+  std::uint64_t unguided_search_iterations = 300;
   void validate() const;
 };
 
@@ -91,15 +98,16 @@ struct AgpSettings {
 
 // What line 4 did with the task.
 enum class InsertDecision : std::uint8_t {
-  kInsertedScratch,  // planned from scratch: stored (priority)
-  kInsertedNovel,    // guided, example far enough: stored
-  kSkippedUnsolved,  // not solved: nothing to store
-  kSkippedSimilar,   // guided, close to its example: not stored (conciseness)
-  kSkippedTrivial,   // no attractor to store (the path is straight)
-  kSkippedEasy,      // solved in fewer than min_search_iterations: nothing worth reusing
-  kSkippedFull,      // max_entries reached
-  kSkippedReadOnly,  // the database is read-only
-  kFailed,           // the database refused the write (db_error says why); nothing stored
+  kInsertedScratch,   // planned from scratch: stored (priority)
+  kInsertedNovel,     // guided, example far enough: stored
+  kInsertedUnguided,  // guided, but the search was as long as unguided_search_iterations: stored
+  kSkippedUnsolved,   // not solved: nothing to store
+  kSkippedSimilar,    // guided, close to its example: not stored (conciseness)
+  kSkippedTrivial,    // no attractor to store (the path is straight)
+  kSkippedEasy,       // solved in fewer than min_search_iterations: nothing worth reusing
+  kSkippedFull,       // max_entries reached
+  kSkippedReadOnly,   // the database is read-only
+  kFailed,            // the database refused the write (db_error says why); nothing stored
 };
 std::string_view to_string(InsertDecision d);
 
@@ -115,12 +123,19 @@ struct AgpResult {
   std::string db_error;
   std::size_t db_entries = 0;  // tasks in the database after this query
   double pick_time_s = 0.0, extract_time_s = 0.0, insert_time_s = 0.0;
+  // Configurations line 3's validation step checked (not in plan.stats, which ends with the
+  // path): the query's checks are plan.stats.collision_checks + extract_collision_checks.
+  std::uint64_t extract_collision_checks = 0;
+  std::uint64_t collision_checks() const {
+    return plan.stats.collision_checks + extract_collision_checks;
+  }
 
   bool solved() const { return plan.solved(); }
   bool guided() const { return example.found(); }
   bool inserted() const {
     return decision == InsertDecision::kInsertedScratch ||
-           decision == InsertDecision::kInsertedNovel;
+           decision == InsertDecision::kInsertedNovel ||
+           decision == InsertDecision::kInsertedUnguided;
   }
 };
 
@@ -241,9 +256,11 @@ AgpResult AgpPlanner::plan(C& checker, const Environment& environment, ConfigVie
   result.decision = decide(true);
   if (result.inserted()) {
     const auto t0 = Clock::now();
+    const std::uint64_t checks0 = agp::collision_checks(checker);
     const std::vector<Vec3> p_WE = wrist_path(model_, group_, result.plan.raw_path, data_);
     result.extraction =
         extract_attractors(result.plan.raw_path, p_WE, checker, settings_.extraction);
+    result.extract_collision_checks = agp::collision_checks(checker) - checks0;
     result.extract_time_s = seconds_since(t0);
     const std::size_t endpoints = settings_.extraction.include_endpoints ? 2 : 0;
     result.decision = decide(result.extraction.indices.size() > endpoints);

@@ -27,6 +27,12 @@ struct BenchRecord {
   double path_length_ee_m = 0.0;   // end-effector (tool frame) travel along it, metres
   std::uint64_t db_entries = 0;    // experience size after the task (0 for planners without)
   bool used_example = false;       // AGP: an example task guided the search
+  // AGP: examples handed to guided planning, the closest one's distance (inf: none), attractors
+  // reached (Algorithm 2 line 23) and given up (skip_blocked), what line 4 did with the task.
+  int examples = 0;
+  double example_distance = 0.0;
+  std::uint64_t attractor_switches = 0, attractor_skips = 0;
+  std::string insert_decision;
 };
 
 struct PlannerSummary {
