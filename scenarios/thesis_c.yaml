@@ -80,6 +80,11 @@ tasks:
 
 # AGP settings tuned for this scene (the keys of agp bench --agp; docs/scenarios.md). The
 # similarity threshold is the one setting worth tuning per scene: docs/benchmarks.md's
-# threshold block sweeps it on every thesis scene and docs/agp.md reads the sweep.
+# threshold block sweeps it on every thesis scene and docs/agp.md reads the sweep. Here the
+# obstacle term also weighs less (h2 1 per metre, default 4): the shelf's many boards and
+# books all move a few centimetres between tasks, and at h2 4 their term outweighed the
+# configuration distances, so that a task into one half of a compartment took examples that
+# went into the other (over seeds 1-5, AGP / RRT-Connect total time 0.82 -> 0.63, docs/agp.md).
 agp:
-  max_distance: 16
+  max_distance: 8
+  h2: 1

@@ -132,7 +132,7 @@ TEST(ShippedScenarios, AgpSettingsApply) {
   }
   const std::map<std::string, double> tuned = {{"thesis_a", 2.0},
                                                {"thesis_b", 16.0},
-                                               {"thesis_c", 16.0},
+                                               {"thesis_c", 8.0},
                                                {"thesis_d", 16.0},
                                                {"unstructured", 2.0}};
   for (const auto& [name, max_distance] : tuned) {
@@ -141,6 +141,8 @@ TEST(ShippedScenarios, AgpSettingsApply) {
     for (const std::string& kv : load_scenario(kScenarios + name + ".yaml").agp_settings)
       apply_agp_setting(kv, settings, db);
     EXPECT_EQ(settings.comparison.max_distance, max_distance) << name;
+    EXPECT_EQ(settings.comparison.h2, name == "thesis_c" ? 1.0 : TaskComparisonSettings{}.h2)
+        << name;
   }
   AgpSettings settings;
   TaskDatabaseOptions db;
