@@ -99,13 +99,13 @@ def gbench_block(binary, extra=(), note=""):
     return stamp([short(cmd)]) + note + "\nMedian of 3 repetitions.\n\n" + "\n".join(out) + "\n"
 
 
-def bench_dirs(scenarios, planners, extra=(), tag=""):
+def bench_dirs(scenarios, planners, extra=(), tag="", seed=1):
     dirs, cmds = [], []
     for s in scenarios:
         d = os.path.join(OUT, (tag + "_" if tag else "") + s)
         cmd = [os.path.join(BIN, "agp"), "bench", "--scenario", f"scenarios/{s}.yaml", "--tasks",
-               str(TASKS), "--seed", "1", "--time-limit", "5", "--planners", planners, "--out", d,
-               "--quiet", *extra]
+               str(TASKS), "--seed", str(seed), "--time-limit", "5", "--planners", planners,
+               "--out", d, "--quiet", *extra]
         run(cmd)
         dirs.append(d)
         cmds.append(short(cmd))
@@ -239,6 +239,41 @@ def blocked_block():
                               "..."]) + note + "\n".join(rows) + "\n")
 
 
+# Further task sequences of the thesis scenes: the planning block's figures are for seed 1.
+SEEDS = [int(x) for x in os.environ.get("AGP_SEEDS", "2 3 4 5").split()]
+
+
+def seeds_block():
+    cmds, rows = [], []
+    head = ["| scene | " + " | ".join(f"seed {k}" for k in SEEDS) + " | all seeds |",
+            "|---|" + "---:|" * (len(SEEDS) + 1)]
+    for s in THESIS:
+        cells, tot = [], {"agp": 0.0, "rrt": 0.0, "agp_c": 0.0, "rrt_c": 0.0, "ok": 0, "n": 0}
+        for k in SEEDS:
+            d, c = bench_dirs([s], "rrtconnect,agp", tag=f"seed{k}", seed=k)
+            cmds += c
+            with open(os.path.join(d[0], "summary.json")) as f:
+                p = {x["planner"]: x for x in json.load(f)["planners"]}
+            a, r = p["agp"], p["rrtconnect"]
+            cells.append(f"{a['total_time_s'] / r['total_time_s']:.2f} "
+                         f"({a['mean_collision_checks'] / r['mean_collision_checks']:.2f}; "
+                         f"{a['solved']}/{r['solved']}; {a['p99_ms']:.1f} ms)")
+            tot["agp"] += a["total_time_s"]
+            tot["rrt"] += r["total_time_s"]
+            tot["agp_c"] += a["mean_collision_checks"]
+            tot["rrt_c"] += r["mean_collision_checks"]
+            tot["ok"] += a["solved"]
+            tot["n"] += a["tasks"]
+        cells.append(f"{tot['agp'] / tot['rrt']:.2f} ({tot['agp_c'] / tot['rrt_c']:.2f}; "
+                     f"{100 * tot['ok'] / tot['n']:.1f} %)")
+        rows.append(f"| {s} | " + " | ".join(cells) + " |")
+    note = (f"\n{TASKS} tasks per sequence, 5 s limit, AGP and RRT-Connect in the same run. Each "
+            "cell: AGP total time / RRT-Connect total time (AGP checks per task / RRT-Connect's; "
+            "tasks solved by AGP / by RRT-Connect; AGP's p99 per task). Last column: the sums "
+            "over the seeds (time, checks) and AGP's success rate.\n\n")
+    return stamp(cmds[:1] + ["... one per scene and seed"]) + note + "\n".join(head + rows) + "\n"
+
+
 def load_gbench(binary):
     path = os.path.join(OUT, binary + ".json")
     if not os.path.exists(path):
@@ -306,6 +341,20 @@ def targets_block():
             add(f"{s}: AGP / best of Lightning, Thunder <= 0.2",
                 f"{agp['total_time_s'] / min(peers):.2f}",
                 agp["total_time_s"] <= 0.2 * min(peers))
+    for s in THESIS:  # the other task sequences of the seeds block, summed
+        runs = [load_summary(f"seed{k}_{s}") for k in SEEDS]
+        runs = [p for p in runs if p and "agp" in p and "rrtconnect" in p]
+        if not runs:
+            continue
+        agp = sum(p["agp"]["total_time_s"] for p in runs)
+        rrt = sum(p["rrtconnect"]["total_time_s"] for p in runs)
+        seeds = ", ".join(str(k) for k in SEEDS)
+        add(f"{s}, seeds {seeds} summed: AGP / RRT-Connect total time <= 0.5", f"{agp / rrt:.2f}",
+            agp <= 0.5 * rrt)
+        solved = sum(p["agp"]["solved"] for p in runs)
+        tasks = sum(p["agp"]["tasks"] for p in runs)
+        add(f"{s}, seeds {seeds}: AGP success 100 %", f"{100 * solved / tasks:.1f} %",
+            solved == tasks)
     u = load_summary("unstructured")
     if u and "agp" in u and "rrtconnect" in u:
         r = u["agp"]["total_time_s"] / u["rrtconnect"]["total_time_s"]
@@ -324,6 +373,7 @@ BLOCKS = {
     "sensitivity": sensitivity_block,
     "threshold": threshold_block,
     "blocked": blocked_block,
+    "seeds": seeds_block,
     "targets": targets_block,  # last: reads the outputs of the others
 }
 

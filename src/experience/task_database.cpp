@@ -331,8 +331,9 @@ struct TaskIndex::Nearest {
   double limit = 0.0;  // the similarity threshold (max_distance)
   std::size_t scanned = 0, evaluated = 0, visited_nodes = 0;
   // What a task's total must not exceed to enter: the k-th best so far, or the threshold. Nodes
-  // and tasks are pruned against it.
-  double bound() const { return count < k ? limit : match[k - 1].distance.total; }
+  // and tasks are pruned against it (kept in a field: it is read for every node and task).
+  double worst = 0.0;  // the threshold until k answers are found
+  double bound() const { return worst; }
 };
 
 int TaskIndex::build_node(std::vector<std::uint32_t>& order, const std::vector<double>& points,
@@ -478,6 +479,7 @@ void TaskIndex::scan(const Slots& slots, std::size_t slot, const Query& q, Neare
   best.match[pos].id = id;
   best.match[pos].distance = d;
   best.count = std::min(best.count + 1, best.k);
+  if (best.count == best.k) best.worst = best.match[best.k - 1].distance.total;
 }
 
 // The tasks of one leaf: the configuration bound for all of them in float, coordinate by
@@ -555,6 +557,7 @@ std::size_t TaskIndex::search(ConfigView c_init, ConfigView c_goal, const LocalO
   AGP_DEMAND(static_cast<int>(c_goal.size()) == nq_,
              "task query: c_goal has " << c_goal.size() << " values, the space has nq = " << nq_);
   Nearest best{out, k, 0, settings.max_distance};
+  best.worst = settings.max_distance;
   if (!records_.empty()) {
     // Query workspace: embedding (2m), then the obstacles flat (3 per obstacle).
     const std::size_t dim = 2 * static_cast<std::size_t>(m_);
