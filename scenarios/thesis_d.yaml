@@ -78,5 +78,9 @@ tasks:
 # AGP settings tuned for this scene (the keys of agp bench --agp; docs/scenarios.md). At the
 # library default (2) no example of this scene is ever close enough; docs/benchmarks.md's
 # threshold block sweeps the threshold on every thesis scene and docs/agp.md reads the sweep.
+# Guided tasks are stored from a quarter of the threshold on (default half): at half, the
+# database held about ten tasks after 200 and most queries took examples 5-8 away (over seeds
+# 1-8, AGP's checks per task over RRT-Connect's 0.86 -> 0.78, docs/agp.md).
 agp:
   max_distance: 16
+  guided_insert_fraction: 0.25

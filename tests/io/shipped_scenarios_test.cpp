@@ -143,6 +143,9 @@ TEST(ShippedScenarios, AgpSettingsApply) {
     EXPECT_EQ(settings.comparison.max_distance, max_distance) << name;
     EXPECT_EQ(settings.comparison.h2, name == "thesis_c" ? 1.0 : TaskComparisonSettings{}.h2)
         << name;
+    EXPECT_EQ(settings.conciseness.guided_insert_fraction,
+              name == "thesis_d" ? 0.25 : ConcisenessSettings{}.guided_insert_fraction)
+        << name;
   }
   AgpSettings settings;
   TaskDatabaseOptions db;
