@@ -49,24 +49,20 @@ InsertDecision insertion_decision(bool solved, std::uint64_t search_iterations, 
                                   bool db_writable, const TaskComparisonSettings& comparison,
                                   const ConcisenessSettings& conciseness) {
   if (!solved) return InsertDecision::kSkippedUnsolved;
-  bool unguided = false;
-  if (example.found()) {
-    // Guided: stored when the example was far (an infinite threshold makes every guided task
-    // "close") or when the search was long all the same.
-    const double limit = conciseness.guided_insert_fraction * comparison.max_distance;
-    unguided = conciseness.unguided_search_iterations > 0 &&
-               search_iterations >= conciseness.unguided_search_iterations;
-    if (!(example.distance.total > limit) && !unguided) return InsertDecision::kSkippedSimilar;
-  }
+  // Guided: stored when the example was far (an infinite threshold makes every guided task
+  // "close") or when the search was long all the same.
+  const bool far =
+      example.distance.total > conciseness.guided_insert_fraction * comparison.max_distance;
+  const bool unguided = conciseness.unguided_search_iterations > 0 &&
+                        search_iterations >= conciseness.unguided_search_iterations;
+  if (example.found() && !far && !unguided) return InsertDecision::kSkippedSimilar;
   if (search_iterations < conciseness.min_search_iterations) return InsertDecision::kSkippedEasy;
   if (!has_attractors) return InsertDecision::kSkippedTrivial;
   if (conciseness.max_entries > 0 && db_size >= conciseness.max_entries)
     return InsertDecision::kSkippedFull;
   if (!db_writable) return InsertDecision::kSkippedReadOnly;
   if (!example.found()) return InsertDecision::kInsertedScratch;
-  const double limit = conciseness.guided_insert_fraction * comparison.max_distance;
-  return example.distance.total > limit ? InsertDecision::kInsertedNovel
-                                        : InsertDecision::kInsertedUnguided;
+  return far ? InsertDecision::kInsertedNovel : InsertDecision::kInsertedUnguided;
 }
 
 AgpPlanner::AgpPlanner(const Model& model, const Group& group, TaskDatabase& database,

@@ -328,11 +328,10 @@ struct TaskIndex::Query {
 struct TaskIndex::Nearest {
   ExampleMatch* match;  // k slots; [0, count) hold the answers so far
   std::size_t k = 1, count = 0;
-  double limit = 0.0;  // the similarity threshold (max_distance)
+  // What a task's total must not exceed to enter: the threshold (max_distance) until k answers
+  // are found, then the k-th best. Nodes and tasks are pruned against it.
+  double worst = 0.0;
   std::size_t scanned = 0, evaluated = 0, visited_nodes = 0;
-  // What a task's total must not exceed to enter: the k-th best so far, or the threshold. Nodes
-  // and tasks are pruned against it (kept in a field: it is read for every node and task).
-  double worst = 0.0;  // the threshold until k answers are found
   double bound() const { return worst; }
 };
 
@@ -534,9 +533,8 @@ void TaskIndex::scan_leaf(std::uint32_t begin, std::uint32_t end, const Query& q
 
 ExampleMatch TaskIndex::pick(ConfigView c_init, ConfigView c_goal, const LocalObstacles& obstacles,
                              const TaskComparisonSettings& settings) const {
-  ExampleMatch best;
-  const std::size_t found = search(c_init, c_goal, obstacles, settings, 1, &best);
-  if (found == 0) best.distance = TaskDistance{0, 0, 0, std::numeric_limits<double>::infinity()};
+  ExampleMatch best;  // not found: index -1, total +inf
+  search(c_init, c_goal, obstacles, settings, 1, &best);
   return best;
 }
 
@@ -557,7 +555,6 @@ std::size_t TaskIndex::search(ConfigView c_init, ConfigView c_goal, const LocalO
   AGP_DEMAND(static_cast<int>(c_goal.size()) == nq_,
              "task query: c_goal has " << c_goal.size() << " values, the space has nq = " << nq_);
   Nearest best{out, k, 0, settings.max_distance};
-  best.worst = settings.max_distance;
   if (!records_.empty()) {
     // Query workspace: embedding (2m), then the obstacles flat (3 per obstacle).
     const std::size_t dim = 2 * static_cast<std::size_t>(m_);
@@ -634,15 +631,11 @@ std::size_t TaskIndex::search(ConfigView c_init, ConfigView c_goal, const LocalO
       }
     }
   }
-  for (std::size_t i = 0; i < best.count; ++i) {
+  // Every answer carries the search's statistics (out[0] also when nothing was found).
+  for (std::size_t i = 0; i < std::max<std::size_t>(best.count, 1); ++i) {
     out[i].scanned = best.scanned;
     out[i].evaluated = best.evaluated;
     out[i].visited_nodes = best.visited_nodes;
-  }
-  if (best.count == 0) {  // the statistics of a search that found nothing
-    out[0].scanned = best.scanned;
-    out[0].evaluated = best.evaluated;
-    out[0].visited_nodes = best.visited_nodes;
   }
   return best.count;
 }

@@ -41,7 +41,6 @@
 #include <chrono>
 #include <cmath>
 #include <cstdint>
-#include <limits>
 #include <string>
 #include <string_view>
 #include <utility>
@@ -222,20 +221,16 @@ AgpResult AgpPlanner::plan(C& checker, const Environment& environment, ConfigVie
       compute_obstacles();
       database_.pick_nearest(start, goal, obstacles, settings_.comparison, settings_.max_examples,
                              picked_);
-      if (picked_.empty()) {  // none within max_distance once the obstacles count
-        result.example.index = -1;
-        result.example.id = 0;
-        result.example.distance = TaskDistance{0, 0, 0, std::numeric_limits<double>::infinity()};
-      } else {
-        result.example = picked_.front();
-        const TaskRecord& ex = database_.index().record(static_cast<std::size_t>(picked_[0].index));
-        result.example_id = ex.id;
-        result.example_attractors = ex.num_attractors();
-      }
+      // None may be left within max_distance once the obstacles count.
+      result.example = picked_.empty() ? ExampleMatch{} : picked_.front();
     }
     for (std::size_t k = 0; k < picked_.size(); ++k) {
       const TaskRecord& ex = database_.index().record(static_cast<std::size_t>(picked_[k].index));
       for (int i = 0; i < ex.num_attractors(); ++i) examples_[k].push_back(ex.attractor(i));
+    }
+    if (!picked_.empty()) {
+      result.example_id = picked_.front().id;
+      result.example_attractors = static_cast<int>(examples_.front().size());
     }
     result.examples = static_cast<int>(picked_.size());
     result.pick_time_s = seconds_since(t0);

@@ -40,9 +40,10 @@ namespace agp {
 
 // What DBPICKTASK found.
 struct ExampleMatch {
-  std::ptrdiff_t index = -1;      // into TaskIndex::records(), -1: no example within max_distance
-  std::int64_t id = 0;            // the example's row id
-  TaskDistance distance;          // its distance to the query (total = +inf when none)
+  std::ptrdiff_t index = -1;  // into TaskIndex::records(), -1: no example within max_distance
+  std::int64_t id = 0;        // the example's row id
+  // Its distance to the query (total = +inf when none).
+  TaskDistance distance{0.0, 0.0, 0.0, std::numeric_limits<double>::infinity()};
   std::size_t scanned = 0;        // tasks whose lower bound was computed
   std::size_t evaluated = 0;      // tasks whose exact configuration distance was computed
   std::size_t visited_nodes = 0;  // kd-tree nodes visited
