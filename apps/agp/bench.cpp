@@ -182,6 +182,7 @@ void add_bench_command(CLI::App& app, Runner& run, const std::string& command_li
       ->check(CLI::ExistingFile);
   sub->add_option("--tasks", o->tasks, "Number of consecutive tasks (default: the scenario's)");
   sub->add_option("--seed", o->seed, "Task sequence seed (default: the scenario's)")
+      ->check(unsigned_whole())
       ->each([o](const std::string&) { o->seed_given = true; });
   sub->add_option("--time-limit", o->time_limit_s, "Seconds per task (thesis: 5)");
   sub->add_option("--max-iterations", o->max_iterations, "Iteration budget per task (0: none)");

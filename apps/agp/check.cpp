@@ -197,7 +197,8 @@ void add_check_command(CLI::App& app, Runner& run) {
       ->required()
       ->check(CLI::ExistingFile);
   sub->add_option("--samples", opts->samples, "Number of random configurations")->required();
-  sub->add_option("--seed", opts->seed, "Seed of the samples (default: the scenario's seed)");
+  sub->add_option("--seed", opts->seed, "Seed of the samples (default: the scenario's seed)")
+      ->check(unsigned_whole());
   sub->add_option("--task", opts->task, "Use the obstacles of task I instead of the nominal ones");
   sub->add_flag("--compare-fcl", opts->compare_fcl,
                 "Check the same configurations with FCL on the exact primitives");

@@ -142,10 +142,12 @@ void add_plan_command(CLI::App& app, Runner& run) {
       ->check(CLI::ExistingFile);
   sub->add_option("--task", o->task, "Task index in the scenario's sequence");
   sub->add_option("--seed", o->seed, "Task sequence seed (default: the scenario's)")
+      ->check(unsigned_whole())
       ->each([o](const std::string&) { o->seed_given = true; });
   sub->add_option("--planner-seed", o->planner_seed,
                   "The planner's seed (default: the one `agp bench` gives this task, derived from "
                   "--seed and --task)")
+      ->check(unsigned_whole())
       ->each([o](const std::string&) { o->planner_seed_given = true; });
   sub->add_option("--start", o->start,
                   "Start configuration, comma-separated (overrides the task's)");
