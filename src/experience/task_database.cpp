@@ -34,10 +34,11 @@ constexpr double kBoundRelativeSlack = 1e-9;
 constexpr double kBoundAbsoluteSlack = 1e-6;
 
 // Squared distance of z to the box [lo, hi] and to the point p over n coordinates.
-inline double box_gap2(const double* lo, const double* hi, const double* z, std::size_t n) {
-  double sum = 0.0;
+template <class T>
+inline T box_gap2(const T* lo, const T* hi, const T* z, std::size_t n) {
+  T sum = 0;
   for (std::size_t k = 0; k < n; ++k) {
-    const double d = std::max(std::max(lo[k] - z[k], z[k] - hi[k]), 0.0);
+    const T d = std::max(std::max(lo[k] - z[k], z[k] - hi[k]), T(0));
     sum += d * d;
   }
   return sum;
@@ -55,20 +56,32 @@ inline double point_gap2(const double* p, const double* z, std::size_t n) {
 // The same for one embedded configuration: `plain` coordinates, then `balls` quaternion blocks
 // of 4, each of which may stand for its rotation with either sign, so a block takes the smaller
 // of the gaps of z and -z (min(|z - x|, |z + x|) is the chord of the closer sign).
-inline double config_box_gap2(const double* lo, const double* hi, const double* z,
-                              std::size_t plain, std::size_t balls) {
-  double sum = box_gap2(lo, hi, z, plain);
+template <class T>
+inline T config_box_gap2(const T* lo, const T* hi, const T* z, std::size_t plain,
+                         std::size_t balls) {
+  T sum = box_gap2(lo, hi, z, plain);
   for (std::size_t b = 0, k0 = plain; b < balls; ++b, k0 += 4) {
-    double pos = 0.0, neg = 0.0;
+    T pos = 0, neg = 0;
     for (std::size_t k = k0; k < k0 + 4; ++k) {
-      const double d = std::max(std::max(lo[k] - z[k], z[k] - hi[k]), 0.0);
+      const T d = std::max(std::max(lo[k] - z[k], z[k] - hi[k]), T(0));
       pos += d * d;
-      const double dn = std::max(std::max(lo[k] + z[k], -z[k] - hi[k]), 0.0);
+      const T dn = std::max(std::max(lo[k] + z[k], -z[k] - hi[k]), T(0));
       neg += dn * dn;
     }
     sum += std::min(pos, neg);
   }
   return sum;
+}
+
+// Float roundings that keep a box containing its double original.
+inline float round_down(double x) {
+  const float f = static_cast<float>(x);
+  return static_cast<double>(f) > x ? std::nextafter(f, -std::numeric_limits<float>::infinity())
+                                    : f;
+}
+inline float round_up(double x) {
+  const float f = static_cast<float>(x);
+  return static_cast<double>(f) < x ? std::nextafter(f, std::numeric_limits<float>::infinity()) : f;
 }
 
 inline double config_point_gap2(const double* p, const double* z, std::size_t plain,
@@ -125,28 +138,34 @@ void extend_boxes(const std::vector<LocalObstacle>& list, Boxes& b, int max_boxe
 }
 
 // Lower bound of obstacle_term(query, E, missing) over every example obstacle set E summarised
-// by `b`: a query obstacle is at least as far from the closest member of E as from the closest
-// box covering E; a task with an empty frame costs exactly `missing` per query obstacle.
-template <class Boxes, int kBoxes>
-double obstacle_bound(const Boxes& b, const double* query_xyz, std::size_t count, double missing) {
+// by one frame's boxes (`lo`, `hi`: [3][kBoxes] floats; unused boxes empty, lo = +inf,
+// hi = -inf: infinitely far from every point) and `flags` (Node::obstacle_flags): a query
+// obstacle is at least as far from the closest member of E as from the closest box covering
+// E; a task with an empty frame costs exactly `missing` per query obstacle. The float sum is
+// slackened by `rslack` (relative) and `slack` (per obstacle) to stay below the exact term.
+template <int kBoxes>
+double obstacle_bound(const float* lo, const float* hi, std::uint8_t flags, const float* query_xyz,
+                      std::size_t count, double missing, double rslack, double slack) {
   if (count == 0) return 0.0;
   double bound = std::numeric_limits<double>::infinity();
-  if (b.any_empty) bound = missing * static_cast<double>(count);
-  if (b.any_nonempty) {
-    double sum = 0.0;
+  if (flags & 1u) bound = missing * static_cast<double>(count);
+  if (flags & 2u) {
+    float sum = 0.0f;
     for (std::size_t i = 0; i < count; ++i) {
-      const double* v = query_xyz + 3 * i;
-      double g2[kBoxes] = {};
+      const float* v = query_xyz + 3 * i;
+      float g2[kBoxes] = {};
       for (int k = 0; k < 3; ++k)
         for (int j = 0; j < kBoxes; ++j) {
-          const double g = std::max(std::max(b.lo[k][j] - v[k], v[k] - b.hi[k][j]), 0.0);
+          const float g =
+              std::max(std::max(lo[k * kBoxes + j] - v[k], v[k] - hi[k * kBoxes + j]), 0.0f);
           g2[j] += g * g;
         }
-      double best = g2[0];
+      float best = g2[0];
       for (int j = 1; j < kBoxes; ++j) best = std::min(best, g2[j]);
       sum += std::sqrt(best);
     }
-    bound = std::min(bound, sum);
+    bound = std::min(
+        bound, static_cast<double>(sum) * (1.0 - rslack) - slack * static_cast<double>(count));
   }
   return bound;
 }
@@ -261,10 +280,10 @@ void TaskIndex::clear() {
   tree_.clear();
   tail_.clear();
   nodes_.clear();
-  box_lo_.clear();
-  box_hi_.clear();
+  node_f_.clear();
   point_f_.clear();
   max_abs_ = 0.0;
+  max_obstacle_abs_ = 0.0;
   indexed_ = 0;
 }
 
@@ -283,18 +302,18 @@ void TaskIndex::rebuild() {
   std::vector<std::uint32_t> order(n);
   for (std::uint32_t i = 0; i < n; ++i) order[i] = i;
   nodes_.clear();
-  box_lo_.clear();
-  box_hi_.clear();
+  node_f_.clear();
   tree_.clear();
   tail_.clear();
   point_f_.clear();
   max_abs_ = 0.0;
+  max_obstacle_abs_ = 0.0;
   indexed_ = 0;
   if (n == 0) return;
   const std::size_t nodes_max = 2 * (n / kLeafSize + 1);
+  node_stride_ = 2 * dim + 2 * kObstacleFloats;
   nodes_.reserve(nodes_max);
-  box_lo_.reserve(nodes_max * dim);
-  box_hi_.reserve(nodes_max * dim);
+  node_f_.reserve(nodes_max * node_stride_);
   build_node(order, points, features, 0, n, 0);
   // Slots in leaf order: a node covers slots [begin, end).
   tree_.task.reserve(n);
@@ -302,14 +321,22 @@ void TaskIndex::rebuild() {
   tree_.config.reserve(static_cast<std::size_t>(n) * 2 * static_cast<std::size_t>(nq_));
   for (const std::uint32_t t : order) append_slot(tree_, t, points.data() + t * dim);
   indexed_ = n;
+  // One contiguous block per leaf, coordinate-major inside it (coordinate k of slot i of the
+  // leaf [begin, end) at begin * dim + k * (end - begin) + i - begin): a leaf's scan reads one
+  // run of memory, which the hardware prefetcher follows, instead of 2m short runs n apart.
   point_f_.assign(static_cast<std::size_t>(n) * dim, 0.0f);
   max_abs_ = 0.0;
-  for (std::size_t i = 0; i < n; ++i)
-    for (std::size_t k = 0; k < dim; ++k) {
-      const double x = tree_.point[i * dim + k];
-      max_abs_ = std::max(max_abs_, std::abs(x));
-      point_f_[k * n + i] = static_cast<float>(x);
-    }
+  for (const Node& node : nodes_) {
+    if (node.left >= 0) continue;
+    const std::size_t len = node.end - node.begin;
+    float* block = point_f_.data() + static_cast<std::size_t>(node.begin) * dim;
+    for (std::size_t i = 0; i < len; ++i)
+      for (std::size_t k = 0; k < dim; ++k) {
+        const double x = tree_.point[(node.begin + i) * dim + k];
+        max_abs_ = std::max(max_abs_, std::abs(x));
+        block[k * len + i] = static_cast<float>(x);
+      }
+  }
 }
 
 // The query as the search sees it: its embedding z (2m), configurations and obstacles (flat).
@@ -320,6 +347,9 @@ struct TaskIndex::Query {
   double float_rslack;  // its relative slack
   ConfigView c_init, c_goal;
   const double* obstacles_xyz;  // init-frame obstacles, then goal-frame ones
+  const float* obstacles_f;     // the same as floats (node bounds)
+  double obstacle_rslack;       // relative slack of a float obstacle bound
+  double obstacle_slack;        // its absolute slack per query obstacle
   std::size_t num_init, num_goal;
   const TaskComparisonSettings* settings;
 };
@@ -344,17 +374,17 @@ int TaskIndex::build_node(std::vector<std::uint32_t>& order, const std::vector<d
   Node node;
   node.begin = begin;
   node.end = end;
-  const std::size_t box = box_lo_.size();
-  box_lo_.resize(box + dim, std::numeric_limits<double>::infinity());
-  box_hi_.resize(box + dim, -std::numeric_limits<double>::infinity());
+  std::vector<double> box_lo(dim, std::numeric_limits<double>::infinity());
+  std::vector<double> box_hi(dim, -std::numeric_limits<double>::infinity());
+  ObstacleBoxes obstacles[2];  // init frame, goal frame
   double f_lo[kFeatureDims], f_hi[kFeatureDims];
   std::fill_n(f_lo, kFeatureDims, std::numeric_limits<double>::infinity());
   std::fill_n(f_hi, kFeatureDims, -std::numeric_limits<double>::infinity());
   for (std::uint32_t i = begin; i < end; ++i) {
     const double* p = points.data() + order[i] * dim;
     for (std::size_t k = 0; k < dim; ++k) {
-      box_lo_[box + k] = std::min(box_lo_[box + k], p[k]);
-      box_hi_[box + k] = std::max(box_hi_[box + k], p[k]);
+      box_lo[k] = std::min(box_lo[k], p[k]);
+      box_hi[k] = std::max(box_hi[k], p[k]);
     }
     const double* f = features.data() + order[i] * kFeatureDims;
     for (std::size_t k = 0; k < kFeatureDims; ++k) {
@@ -362,8 +392,31 @@ int TaskIndex::build_node(std::vector<std::uint32_t>& order, const std::vector<d
       f_hi[k] = std::max(f_hi[k], f[k]);
     }
     const LocalObstacles& o = records_[order[i]].obstacles;
-    extend_boxes(o.init, node.obstacles[0], kBoxesPerFrame);
-    extend_boxes(o.goal, node.obstacles[1], kBoxesPerFrame);
+    extend_boxes(o.init, obstacles[0], kBoxesPerFrame);
+    extend_boxes(o.goal, obstacles[1], kBoxesPerFrame);
+  }
+  // The node's float record (see node_f_).
+  const std::size_t rec = node_f_.size();
+  node_f_.resize(rec + node_stride_);
+  float* r = node_f_.data() + rec;
+  for (std::size_t k = 0; k < dim; ++k) {
+    r[k] = round_down(box_lo[k]);
+    r[dim + k] = round_up(box_hi[k]);
+  }
+  for (int frame = 0; frame < 2; ++frame) {
+    const ObstacleBoxes& b = obstacles[frame];
+    node.obstacle_flags[frame] =
+        static_cast<std::uint8_t>((b.any_empty ? 1u : 0u) | (b.any_nonempty ? 2u : 0u));
+    float* lo = r + 2 * dim + static_cast<std::size_t>(frame) * kObstacleFloats;
+    float* hi = lo + kObstacleFloats / 2;
+    for (int k = 0; k < 3; ++k)
+      for (int j = 0; j < kBoxesPerFrame; ++j) {
+        lo[k * kBoxesPerFrame + j] = round_down(b.lo[k][j]);
+        hi[k * kBoxesPerFrame + j] = round_up(b.hi[k][j]);
+        if (j < b.count)
+          max_obstacle_abs_ =
+              std::max({max_obstacle_abs_, std::abs(b.lo[k][j]), std::abs(b.hi[k][j])});
+      }
   }
   nodes_[static_cast<std::size_t>(id)] = node;
   if (end - begin <= kLeafSize || depth > 60) return id;
@@ -374,7 +427,7 @@ int TaskIndex::build_node(std::vector<std::uint32_t>& order, const std::vector<d
   bool on_feature = false;
   double widest = -1.0;
   for (std::size_t k = 0; k < dim; ++k) {
-    const double w = defaults.h1 * (box_hi_[box + k] - box_lo_[box + k]);
+    const double w = defaults.h1 * (box_hi[k] - box_lo[k]);
     if (w > widest) {
       widest = w;
       axis = k;
@@ -403,28 +456,36 @@ int TaskIndex::build_node(std::vector<std::uint32_t>& order, const std::vector<d
   return id;
 }
 
-// Lower bounds of dist(T, T') over the tasks T' under `node`: of its configuration part (already
-// slackened by the absolute slack) and of its obstacle part (weighted by h2).
+// Lower bounds of dist(T, T') over the tasks T' under `node`, from its float record: of its
+// configuration part (slackened as the leaf scan's float bound, and by the absolute slack) and
+// of its obstacle part (weighted by h2).
 double TaskIndex::node_config_bound(int node, const Query& q) const {
   const std::size_t dim = 2 * static_cast<std::size_t>(m_);
-  const double* lo = box_lo_.data() + static_cast<std::size_t>(node) * dim;
-  const double* hi = box_hi_.data() + static_cast<std::size_t>(node) * dim;
+  const float* lo = node_f_.data() + static_cast<std::size_t>(node) * node_stride_;
+  const float* hi = lo + dim;
   const auto mm = static_cast<std::size_t>(m_);
   const auto plain = static_cast<std::size_t>(plain_), balls = static_cast<std::size_t>(balls_);
-  const double g0 = config_box_gap2(lo, hi, q.z, plain, balls);
-  const double g1 = config_box_gap2(lo + mm, hi + mm, q.z + mm, plain, balls);
-  return q.settings->h1 * (std::sqrt(g0) + std::sqrt(g1) - 2.0 * kBoundAbsoluteSlack);
+  const float g0 = config_box_gap2(lo, hi, q.z_f, plain, balls);
+  const float g1 = config_box_gap2(lo + mm, hi + mm, q.z_f + mm, plain, balls);
+  const double sum = std::sqrt(static_cast<double>(g0)) + std::sqrt(static_cast<double>(g1));
+  return q.settings->h1 *
+         (sum * (1.0 - q.float_rslack) - 2.0 * q.float_slack - 2.0 * kBoundAbsoluteSlack);
 }
 
 double TaskIndex::node_obstacle_bound(int node, const Query& q) const {
   const TaskComparisonSettings& s = *q.settings;
   if (s.h2 == 0.0) return 0.0;
   const Node& n = nodes_[static_cast<std::size_t>(node)];
-  return s.h2 * (obstacle_bound<ObstacleBoxes, kBoxesPerFrame>(
-                     n.obstacles[0], q.obstacles_xyz, q.num_init, s.missing_obstacle_cost) +
-                 obstacle_bound<ObstacleBoxes, kBoxesPerFrame>(
-                     n.obstacles[1], q.obstacles_xyz + 3 * q.num_init, q.num_goal,
-                     s.missing_obstacle_cost));
+  const float* r = node_f_.data() + static_cast<std::size_t>(node) * node_stride_ +
+                   4 * static_cast<std::size_t>(m_);
+  constexpr std::size_t kHalf = kObstacleFloats / 2;
+  return s.h2 * (obstacle_bound<kBoxesPerFrame>(r, r + kHalf, n.obstacle_flags[0], q.obstacles_f,
+                                                q.num_init, s.missing_obstacle_cost,
+                                                q.obstacle_rslack, q.obstacle_slack) +
+                 obstacle_bound<kBoxesPerFrame>(r + kObstacleFloats, r + kObstacleFloats + kHalf,
+                                                n.obstacle_flags[1], q.obstacles_f + 3 * q.num_init,
+                                                q.num_goal, s.missing_obstacle_cost,
+                                                q.obstacle_rslack, q.obstacle_slack));
 }
 
 void TaskIndex::scan(const Slots& slots, std::size_t slot, const Query& q, Nearest& best,
@@ -483,10 +544,11 @@ void TaskIndex::scan(const Slots& slots, std::size_t slot, const Query& q, Neare
 
 // The tasks of one leaf: the configuration bound for all of them in float, coordinate by
 // coordinate (the loops over tasks vectorise), then scan() for those it does not prune.
-void TaskIndex::scan_leaf(std::uint32_t begin, std::uint32_t end, const Query& q,
-                          Nearest& best) const {
+void TaskIndex::scan_leaf(std::uint32_t begin, std::uint32_t end, double obstacle_bound,
+                          const Query& q, Nearest& best) const {
   constexpr std::uint32_t kChunk = 64;
-  const std::size_t n = indexed_;
+  const std::size_t n = end - begin;  // the leaf's block (see rebuild())
+  const float* block = point_f_.data() + static_cast<std::size_t>(begin) * 2 * m_;
   const auto plain = static_cast<std::size_t>(plain_), balls = static_cast<std::size_t>(balls_);
   const auto mm = static_cast<std::size_t>(m_);
   const TaskComparisonSettings& s = *q.settings;
@@ -498,7 +560,7 @@ void TaskIndex::scan_leaf(std::uint32_t begin, std::uint32_t end, const Query& q
       std::fill_n(a, len, 0.0f);
       const std::size_t k0 = half * mm;
       for (std::size_t k = k0; k < k0 + plain; ++k) {
-        const float* p = point_f_.data() + k * n + c;
+        const float* p = block + k * n + (c - begin);
         const float z = q.z_f[k];
         for (std::uint32_t t = 0; t < len; ++t) {
           const float d = z - p[t];
@@ -509,7 +571,7 @@ void TaskIndex::scan_leaf(std::uint32_t begin, std::uint32_t end, const Query& q
         std::fill_n(pos, len, 0.0f);
         std::fill_n(neg, len, 0.0f);
         for (std::size_t k = k0 + plain + 4 * b; k < k0 + plain + 4 * b + 4; ++k) {
-          const float* p = point_f_.data() + k * n + c;
+          const float* p = block + k * n + (c - begin);
           const float z = q.z_f[k];
           for (std::uint32_t t = 0; t < len; ++t) {
             const float d = z - p[t], e = z + p[t];
@@ -525,7 +587,9 @@ void TaskIndex::scan_leaf(std::uint32_t begin, std::uint32_t end, const Query& q
           std::sqrt(static_cast<double>(acc[0][t])) + std::sqrt(static_cast<double>(acc[1][t]));
       const double bound = s.h1 * (sum * (1.0 - q.float_rslack) - 2.0 * q.float_slack);
       ++best.scanned;
-      if (bound * (1.0 - kBoundRelativeSlack) > best.bound()) continue;
+      // The leaf's obstacle bound holds for each of its tasks: most are pruned here without
+      // reading their obstacles (a cache miss each).
+      if ((bound + obstacle_bound) * (1.0 - kBoundRelativeSlack) > best.bound()) continue;
       scan(tree_, c + t, q, best, bound);
     }
   }
@@ -575,9 +639,22 @@ std::size_t TaskIndex::search(ConfigView c_init, ConfigView c_goal, const LocalO
     for (std::size_t j = 0; j < dim; ++j) z_f[j] = static_cast<float>(work[j]);
     const double float_slack = std::sqrt(static_cast<double>(m_)) * max_abs * 0x1p-21 + 1e-9;
     const double float_rslack = static_cast<double>(m_ + 4) * 0x1p-22 + 1e-6;
-    const Query q{
-        work.data(), z_f.data(),        float_slack,           float_rslack,          c_init,
-        c_goal,      work.data() + dim, obstacles.init.size(), obstacles.goal.size(), &settings};
+    // Node obstacle bounds in float: the query's coordinates move by at most |x| 2^-24 each, a
+    // distance by sqrt(3) 2 max|x| 2^-24 (taken 4x, over the boxes' coordinates too); float
+    // arithmetic (3 squares, a sum, a root, then a sum over obstacles) stays below 2^-18 of
+    // the sum for the few obstacles of a frame (taken with 1e-6 more).
+    double obstacle_abs = max_obstacle_abs_;
+    for (std::size_t j = dim; j < work.size(); ++j)
+      obstacle_abs = std::max(obstacle_abs, std::abs(work[j]));
+    std::vector<float> obstacles_f(work.size() - dim);
+    for (std::size_t j = dim; j < work.size(); ++j)
+      obstacles_f[j - dim] = static_cast<float>(work[j]);
+    const double obstacle_slack = std::sqrt(3.0) * obstacle_abs * 0x1p-21 + 1e-9;
+    const double obstacle_rslack = static_cast<double>(num_obstacles + 8) * 0x1p-22 + 1e-6;
+    const Query q{work.data(),     z_f.data(),     float_slack,           float_rslack,
+                  c_init,          c_goal,         work.data() + dim,     obstacles_f.data(),
+                  obstacle_rslack, obstacle_slack, obstacles.init.size(), obstacles.goal.size(),
+                  &settings};
 
     // Unindexed tasks first (the most recent ones), then best-first over the tree: the node of
     // smallest bound is opened next, and the search ends when that bound exceeds the best total.
@@ -588,8 +665,9 @@ std::size_t TaskIndex::search(ConfigView c_init, ConfigView c_goal, const LocalO
       // parent's full bound); the obstacle part is added when it comes out, and it goes back in
       // when that makes it larger than the next one's.
       struct Entry {
-        double bound;   // slackened lower bound of every task under the node
-        double config;  // node_config_bound
+        double bound;      // slackened lower bound of every task under the node
+        double config;     // node_config_bound
+        double obstacles;  // node_obstacle_bound (when full)
         int node;
         bool full;  // bound includes the obstacle part
         bool operator<(const Entry& o) const { return bound > o.bound; }  // min-heap
@@ -600,7 +678,7 @@ std::size_t TaskIndex::search(ConfigView c_init, ConfigView c_goal, const LocalO
         const double config = node_config_bound(node, q);
         const double b = std::max(parent_bound, config * (1.0 - kBoundRelativeSlack));
         if (b > best.bound()) return;
-        heap.push_back({b, config, node, false});
+        heap.push_back({b, config, 0.0, node, false});
         std::push_heap(heap.begin(), heap.end());
       };
       push(0, -std::numeric_limits<double>::infinity());
@@ -610,8 +688,8 @@ std::size_t TaskIndex::search(ConfigView c_init, ConfigView c_goal, const LocalO
         heap.pop_back();
         if (e.bound > best.bound()) break;
         if (!e.full) {
-          e.bound = std::max(
-              e.bound, (e.config + node_obstacle_bound(e.node, q)) * (1.0 - kBoundRelativeSlack));
+          e.obstacles = node_obstacle_bound(e.node, q);
+          e.bound = std::max(e.bound, (e.config + e.obstacles) * (1.0 - kBoundRelativeSlack));
           e.full = true;
           if (e.bound > best.bound()) continue;
           if (!heap.empty() && e.bound > heap.front().bound) {
@@ -623,7 +701,7 @@ std::size_t TaskIndex::search(ConfigView c_init, ConfigView c_goal, const LocalO
         ++best.visited_nodes;
         const Node& node = nodes_[static_cast<std::size_t>(e.node)];
         if (node.left < 0) {
-          scan_leaf(node.begin, node.end, q, best);
+          scan_leaf(node.begin, node.end, e.obstacles, q, best);
           continue;
         }
         push(node.left, e.bound);

@@ -14,9 +14,11 @@
 //   h1 * (|box gap of the init part| + |box gap of the goal part|) of the h1 terms of every task
 //   under it, plus h2 times a lower bound of the obstacle term from per-node obstacle boxes,
 //   and a node is skipped when that bound exceeds the best total found so far (initially the
-//   similarity threshold). Leaves are scanned with a float copy of the embedding (slackened
-//   bound), survivors with the exact obstacle term and metric. The answer is exactly the one
-//   of pick_example_linear (task_comparison.hpp), which the tests check.
+//   similarity threshold). Node bounds are computed from float copies of the boxes rounded
+//   outwards, slackened for float rounding; leaves are scanned with a float copy of the
+//   embedding (slackened bound) plus the leaf's obstacle bound, survivors with the exact
+//   obstacle term and metric. The answer is exactly the one of pick_example_linear
+//   (task_comparison.hpp), which the tests check.
 //
 // TaskDatabase: SQLite persistence (one row per task), schema versioned with application_id
 //   (kApplicationId, "AGP1") and user_version (kSchemaVersion), WAL journal, one transaction
@@ -107,8 +109,14 @@ class TaskIndex {
   struct Node {
     std::uint32_t begin = 0, end = 0;    // range of slots in tree_
     std::int32_t left = -1, right = -1;  // children (inner nodes); -1 for a leaf
-    ObstacleBoxes obstacles[2];          // init frame, goal frame
+    // Per frame (init, goal): bit 0 some task has no obstacle there, bit 1 some task has one.
+    std::uint8_t obstacle_flags[2] = {0, 0};
   };
+  // What a search reads of a node, one record of node_stride_ floats per node, rounded outwards
+  // (lo down, hi up) so that float bounds never exceed the double ones: the configuration box
+  // lo[2m], hi[2m], then per frame the obstacle boxes lo[3][kBoxesPerFrame], hi[3][...]. One
+  // contiguous record is a few cache lines; a search is bound by memory, not arithmetic.
+  static constexpr std::size_t kObstacleFloats = 2 * 3 * kBoxesPerFrame;  // per frame
   // Flat copies of tasks in the order they are scanned (leaf order for the tree), so that a
   // leaf is one contiguous run of memory.
   struct Slots {
@@ -137,7 +145,9 @@ class TaskIndex {
   // computed here from the double embedding).
   void scan(const Slots& slots, std::size_t slot, const Query& q, Nearest& best,
             double config_bound) const;
-  void scan_leaf(std::uint32_t begin, std::uint32_t end, const Query& q, Nearest& best) const;
+  // A leaf's tasks; `obstacle_bound` is a lower bound of the obstacle part of every one.
+  void scan_leaf(std::uint32_t begin, std::uint32_t end, double obstacle_bound, const Query& q,
+                 Nearest& best) const;
 
   ConfigSpace space_;
   int nq_ = 0;
@@ -146,14 +156,17 @@ class TaskIndex {
   int balls_ = 0;  // quaternion blocks of the ball joints (after them)
   std::vector<TaskRecord> records_;
   Slots tree_;  // tasks [0, indexed_) in kd-tree leaf order
-  // The embeddings of tree_ as floats, coordinate-major (coordinate k of slot i at
-  // k * indexed_ + i), so a leaf's lower bounds are computed a coordinate at a time over its
-  // tasks (vectorised); a task passing this slackened float bound is re-checked by scan().
+  // The embeddings of tree_ as floats, one block per leaf, coordinate-major in it (see
+  // rebuild()), so a leaf's lower bounds are computed a coordinate at a time over its tasks
+  // (vectorised) from one run of memory; a task passing this slackened float bound is
+  // re-checked by scan().
   std::vector<float> point_f_;
   double max_abs_ = 0.0;  // largest |coordinate| of the embeddings in point_f_
   Slots tail_;            // tasks [indexed_, size()) in insertion order
   std::vector<Node> nodes_;
-  std::vector<double> box_lo_, box_hi_;  // nodes_.size() * 2m
+  std::vector<float> node_f_;      // nodes_.size() * node_stride_
+  std::size_t node_stride_ = 0;    // 4m + 2 kObstacleFloats
+  double max_obstacle_abs_ = 0.0;  // largest |coordinate| of the obstacle boxes in node_f_
   std::size_t indexed_ = 0;
 };
 
