@@ -41,6 +41,11 @@ foreach(dir IN LISTS test_dirs)
   endif()
 endforeach()
 
+# The CLI tests (tests/cli) run the tool itself.
+if(TARGET agp_test_cli)
+  add_dependencies(agp_test_cli agp_cli)
+endif()
+
 # The installed package is usable from another project (find_package(agp)).
 if(NOT AGP_SANITIZE)
   add_test(NAME install.find_package

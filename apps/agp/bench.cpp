@@ -26,7 +26,8 @@ namespace {
 
 struct BenchOptions {
   std::string scenario;
-  int tasks = 0;  // 0: the scenario's tasks.count
+  int tasks = 0;
+  bool tasks_given = false;  // else the scenario's tasks.count
   std::uint64_t seed = 0;
   bool seed_given = false;
   double time_limit_s = 5.0;
@@ -60,15 +61,15 @@ void progress(const std::string& planner, int done, int total, bool tty) {
 }
 
 int run_bench(const BenchOptions& o) {
-  AGP_DEMAND(o.time_limit_s > 0 && std::isfinite(o.time_limit_s),
-             "--time-limit must be a positive number of seconds, got " << o.time_limit_s);
-  AGP_DEMAND(o.range > 0 && std::isfinite(o.range), "--range must be > 0, got " << o.range);
+  check_planner_options(o.time_limit_s, o.max_iterations, o.range);
+  AGP_DEMAND(!o.tasks_given || o.tasks > 0, "--tasks must be >= 1, got " << o.tasks);
   const Scenario scenario = load_scenario(o.scenario);
-  const int n = o.tasks > 0 ? o.tasks : scenario.task_count;
-  AGP_DEMAND(n > 0, "--tasks must be positive, got " << o.tasks);
+  const int n = o.tasks_given ? o.tasks : scenario.task_count;
+  AGP_DEMAND(n > 0, "scenario '" << o.scenario << "' has no tasks (tasks.count " << n << ")");
   const std::uint64_t seed = o.seed_given ? o.seed : scenario.default_seed;
   const auto names = split_names(o.planners);
   AGP_DEMAND(!names.empty(), "--planners is empty");
+  for (const auto& name : names) check_time_limit_for(name, o.time_limit_s);
 
   // Bad AGP settings (the scenario's or --agp) are refused before any planner runs.
   if (std::find(names.begin(), names.end(), "agp") != names.end()) {
@@ -84,6 +85,15 @@ int run_bench(const BenchOptions& o) {
   {
     TaskGenerator generator(scenario);
     tasks = generator.make_range(seed, 0, n);
+  }
+
+  // The output folder exists before the first planner runs (AGP's database lives in it).
+  {
+    std::error_code ec;
+    std::filesystem::create_directories(o.out, ec);
+    AGP_DEMAND(!ec && std::filesystem::is_directory(o.out),
+               "cannot create the output folder '" << o.out << "'"
+                                                   << (ec ? ": " + ec.message() : std::string()));
   }
 
   BenchRun run;
@@ -113,7 +123,6 @@ int run_bench(const BenchOptions& o) {
     // The task database commits on its writer thread, as a real-time user would run it; the
     // writer's time is reported as background_write_s beside the planner's.
     po.write_behind_db = true;
-    std::filesystem::create_directories(o.out);
     auto planner = make_planner(name, scenario, checker, po);
     for (int i = 0; i < n; ++i) {
       const Task& task = tasks[static_cast<std::size_t>(i)];
@@ -180,11 +189,13 @@ void add_bench_command(CLI::App& app, Runner& run, const std::string& command_li
   sub->add_option("--scenario", o->scenario, "Scenario file (YAML)")
       ->required()
       ->check(CLI::ExistingFile);
-  sub->add_option("--tasks", o->tasks, "Number of consecutive tasks (default: the scenario's)");
+  sub->add_option("--tasks", o->tasks, "Number of consecutive tasks (default: the scenario's)")
+      ->each([o](const std::string&) { o->tasks_given = true; });
   sub->add_option("--seed", o->seed, "Task sequence seed (default: the scenario's)")
       ->check(unsigned_whole())
       ->each([o](const std::string&) { o->seed_given = true; });
-  sub->add_option("--time-limit", o->time_limit_s, "Seconds per task (thesis: 5)");
+  sub->add_option("--time-limit", o->time_limit_s,
+                  "Seconds per task (thesis: 5); 0: none, --max-iterations ends each task");
   sub->add_option("--max-iterations", o->max_iterations, "Iteration budget per task (0: none)");
   sub->add_option("--range", o->range, "Extension step in the configuration-space metric");
   std::string help = "Comma-separated planners:";

@@ -2,9 +2,13 @@
 // Each subcommand lives in its own file and registers itself on the top-level app.
 
 #include <CLI/CLI.hpp>
+#include <cmath>
+#include <cstdint>
 #include <functional>
 #include <memory>
 #include <string>
+
+#include "agp/core/error.hpp"
 
 namespace agp::cli {
 
@@ -21,6 +25,23 @@ inline CLI::Validator unsigned_whole() {
                    : "must be a whole number >= 0, got '" + s + "'";
       },
       "UINT");
+}
+
+// The termination and step options of plan and bench, checked before any work so that the
+// message names the option (the planners would refuse them too, as invalid settings).
+inline void check_planner_options(double time_limit_s, std::uint64_t max_iterations, double range) {
+  AGP_DEMAND(!std::isnan(time_limit_s) && time_limit_s >= 0.0,
+             "--time-limit must be a number of seconds >= 0, got " << time_limit_s);
+  AGP_DEMAND(
+      (time_limit_s > 0.0 && std::isfinite(time_limit_s)) || max_iterations > 0,
+      "no termination: --time-limit " << time_limit_s << " needs --max-iterations > 0 beside it");
+  AGP_DEMAND(range > 0.0 && std::isfinite(range), "--range must be > 0, got " << range);
+}
+
+// The OMPL peers stop on time only (their iteration count is not ours to budget).
+inline void check_time_limit_for(const std::string& planner, double time_limit_s) {
+  AGP_DEMAND(planner.rfind("ompl-", 0) != 0 || (time_limit_s > 0.0 && std::isfinite(time_limit_s)),
+             planner << " stops on time only: it needs --time-limit > 0, got " << time_limit_s);
 }
 
 void add_check_command(CLI::App& app, Runner& run);   // check.cpp

@@ -60,6 +60,8 @@ nlohmann::json path_json(const Path& p) {
 }
 
 int run_plan(const PlanOptions& o) {
+  check_planner_options(o.time_limit_s, o.max_iterations, o.range);
+  check_time_limit_for(o.planner, o.time_limit_s);
   const Scenario scenario = load_scenario(o.scenario);
   const std::uint64_t seed = o.seed_given ? o.seed : scenario.default_seed;
   AGP_DEMAND(o.task >= 0, "--task must be >= 0, got " << o.task);
@@ -156,7 +158,8 @@ void add_plan_command(CLI::App& app, Runner& run) {
   for (const auto& p : known_planners()) help += " " + p;
   sub->add_option("--planner", o->planner, help);
   sub->add_option("--db", o->db, "Task database (SQLite) for --planner agp");
-  sub->add_option("--time-limit", o->time_limit_s, "Seconds");
+  sub->add_option("--time-limit", o->time_limit_s,
+                  "Seconds; 0: none, --max-iterations ends the search");
   sub->add_option("--max-iterations", o->max_iterations, "Iteration budget (0: none)");
   sub->add_option("--range", o->range, "Extension step in the configuration-space metric");
   sub->add_option("--out", o->out, "Path file to write (default: standard output)");
