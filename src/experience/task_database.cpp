@@ -33,17 +33,23 @@ namespace {
 constexpr double kBoundRelativeSlack = 1e-9;
 constexpr double kBoundAbsoluteSlack = 1e-6;
 
-// Squared distance of z to the box [lo, hi] and to the point p over n coordinates.
-template <class T>
-inline T box_gap2(const T* lo, const T* hi, const T* z, std::size_t n) {
-  T sum = 0;
-  for (std::size_t k = 0; k < n; ++k) {
-    const T d = std::max(std::max(lo[k] - z[k], z[k] - hi[k]), T(0));
-    sum += d * d;
-  }
-  return sum;
+// Four floats (GCC/Clang vector extensions, as src/collision/simd.hpp; SSE2 on the x86-64
+// baseline): the node bounds below take 4 coordinates, or a query obstacle's gaps to the 4
+// boxes of a frame, in one go.
+using F4 = float __attribute__((vector_size(16)));
+inline F4 max4(F4 a, F4 b) {
+  return a > b ? a : b;
+}
+inline F4 load4(const float* p) {
+  F4 v;
+  std::memcpy(&v, p, sizeof(v));
+  return v;
+}
+inline float sum4(F4 v) {
+  return (v[0] + v[1]) + (v[2] + v[3]);
 }
 
+// Squared distance of z to the point p over n coordinates.
 inline double point_gap2(const double* p, const double* z, std::size_t n) {
   double sum = 0.0;
   for (std::size_t k = 0; k < n; ++k) {
@@ -53,22 +59,30 @@ inline double point_gap2(const double* p, const double* z, std::size_t n) {
   return sum;
 }
 
-// The same for one embedded configuration: `plain` coordinates, then `balls` quaternion blocks
-// of 4, each of which may stand for its rotation with either sign, so a block takes the smaller
-// of the gaps of z and -z (min(|z - x|, |z + x|) is the chord of the closer sign).
-template <class T>
-inline T config_box_gap2(const T* lo, const T* hi, const T* z, std::size_t plain,
-                         std::size_t balls) {
-  T sum = box_gap2(lo, hi, z, plain);
-  for (std::size_t b = 0, k0 = plain; b < balls; ++b, k0 += 4) {
-    T pos = 0, neg = 0;
-    for (std::size_t k = k0; k < k0 + 4; ++k) {
-      const T d = std::max(std::max(lo[k] - z[k], z[k] - hi[k]), T(0));
-      pos += d * d;
-      const T dn = std::max(std::max(lo[k] + z[k], -z[k] - hi[k]), T(0));
-      neg += dn * dn;
-    }
-    sum += std::min(pos, neg);
+// Squared distance of an embedded configuration z to the box [lo, hi], 4 coordinates at a
+// time: `plain` coordinates, then `balls` quaternion blocks of 4, each of which may stand for
+// its rotation with either sign, so a block takes the smaller of the gaps of z and -z
+// (min(|z - x|, |z + x|) is the chord of the closer sign). The node bound of every search step.
+inline float config_box_gap2_f4(const float* lo, const float* hi, const float* z, std::size_t plain,
+                                std::size_t balls) {
+  const F4 zero = {0.0f, 0.0f, 0.0f, 0.0f};
+  F4 acc = zero;
+  std::size_t k = 0;
+  for (; k + 4 <= plain; k += 4) {
+    const F4 q = load4(z + k);
+    const F4 g = max4(max4(load4(lo + k) - q, q - load4(hi + k)), zero);
+    acc += g * g;
+  }
+  float sum = sum4(acc);
+  for (; k < plain; ++k) {
+    const float g = std::max(std::max(lo[k] - z[k], z[k] - hi[k]), 0.0f);
+    sum += g * g;
+  }
+  for (std::size_t b = 0; b < balls; ++b, k += 4) {
+    const F4 q = load4(z + k), l = load4(lo + k), h = load4(hi + k);
+    const F4 pos = max4(max4(l - q, q - h), zero);
+    const F4 neg = max4(max4(l + q, -q - h), zero);
+    sum += std::min(sum4(pos * pos), sum4(neg * neg));
   }
   return sum;
 }
@@ -84,6 +98,8 @@ inline float round_up(double x) {
   return static_cast<double>(f) < x ? std::nextafter(f, std::numeric_limits<float>::infinity()) : f;
 }
 
+// The same to a point, in double (a task that passed the float bounds), with the ball blocks'
+// closer sign.
 inline double config_point_gap2(const double* p, const double* z, std::size_t plain,
                                 std::size_t balls) {
   double sum = point_gap2(p, z, plain);
@@ -146,23 +162,23 @@ void extend_boxes(const std::vector<LocalObstacle>& list, Boxes& b, int max_boxe
 template <int kBoxes>
 double obstacle_bound(const float* lo, const float* hi, std::uint8_t flags, const float* query_xyz,
                       std::size_t count, double missing, double rslack, double slack) {
+  static_assert(kBoxes == 4, "one F4 per coordinate");
   if (count == 0) return 0.0;
   double bound = std::numeric_limits<double>::infinity();
   if (flags & 1u) bound = missing * static_cast<double>(count);
   if (flags & 2u) {
+    const F4 l[3] = {load4(lo), load4(lo + 4), load4(lo + 8)};
+    const F4 h[3] = {load4(hi), load4(hi + 4), load4(hi + 8)};
+    const F4 zero = {0.0f, 0.0f, 0.0f, 0.0f};
     float sum = 0.0f;
     for (std::size_t i = 0; i < count; ++i) {
       const float* v = query_xyz + 3 * i;
-      float g2[kBoxes] = {};
-      for (int k = 0; k < 3; ++k)
-        for (int j = 0; j < kBoxes; ++j) {
-          const float g =
-              std::max(std::max(lo[k * kBoxes + j] - v[k], v[k] - hi[k * kBoxes + j]), 0.0f);
-          g2[j] += g * g;
-        }
-      float best = g2[0];
-      for (int j = 1; j < kBoxes; ++j) best = std::min(best, g2[j]);
-      sum += std::sqrt(best);
+      F4 g2 = zero;
+      for (int k = 0; k < 3; ++k) {
+        const F4 g = max4(max4(l[k] - v[k], v[k] - h[k]), zero);
+        g2 += g * g;
+      }
+      sum += std::sqrt(std::min(std::min(g2[0], g2[1]), std::min(g2[2], g2[3])));
     }
     bound = std::min(
         bound, static_cast<double>(sum) * (1.0 - rslack) - slack * static_cast<double>(count));
@@ -465,8 +481,8 @@ double TaskIndex::node_config_bound(int node, const Query& q) const {
   const float* hi = lo + dim;
   const auto mm = static_cast<std::size_t>(m_);
   const auto plain = static_cast<std::size_t>(plain_), balls = static_cast<std::size_t>(balls_);
-  const float g0 = config_box_gap2(lo, hi, q.z_f, plain, balls);
-  const float g1 = config_box_gap2(lo + mm, hi + mm, q.z_f + mm, plain, balls);
+  const float g0 = config_box_gap2_f4(lo, hi, q.z_f, plain, balls);
+  const float g1 = config_box_gap2_f4(lo + mm, hi + mm, q.z_f + mm, plain, balls);
   const double sum = std::sqrt(static_cast<double>(g0)) + std::sqrt(static_cast<double>(g1));
   return q.settings->h1 *
          (sum * (1.0 - q.float_rslack) - 2.0 * q.float_slack - 2.0 * kBoundAbsoluteSlack);
