@@ -2,6 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
 #include <vector>
 
 #include "agp/planning/path.hpp"
@@ -55,6 +58,40 @@ TEST(PathSimplification, ShortcutKeepsEndpointsValidityAndShortens) {
     const double best = std::hypot(0.4, 0.5) + std::hypot(0.4, 0.5);
     EXPECT_GE(path_length(space, out.path), best - 1e-9);
   }
+}
+
+// A raw path the caller validated: the re-validation skips exactly the edges kept from it. Two
+// computations must agree: the configuration checks saved equal the fine states of the kept
+// raw edges (n = ceil(length / resolution) each), and the path is the same.
+TEST(PathSimplification, ValidatedRawEdgesAreNotCheckedTwice) {
+  const BoxSpace space(2, 0.0, 1.0);
+  Rng rng(5);
+  SimplifySettings s;
+  s.shortcut_attempts = 4;  // few cuts: most raw edges stay
+  std::size_t trials_with_kept = 0;
+  for (int trial = 0; trial < 20; ++trial) {
+    const Path raw = zigzag_over_wall(12, rng);
+    BoxChecker all(2, wall(), 0.01), skip(2, wall(), 0.01);
+    const SimplifyOutcome a = simplify_path(space, all, raw, s, 0.0025, 40 + trial);
+    const SimplifyOutcome b = simplify_path(space, skip, raw, s, 0.0025, 40 + trial, true);
+    ASSERT_TRUE(a.valid && b.valid) << trial;
+    ASSERT_TRUE(a.path == b.path) << trial;
+    std::uint64_t kept_states = 0;
+    for (std::size_t i = 0; i + 1 < a.path.size(); ++i)
+      for (std::size_t j = 0; j + 1 < raw.size(); ++j)
+        if (std::equal(raw[j].begin(), raw[j].end(), a.path[i].begin()) &&
+            std::equal(raw[j + 1].begin(), raw[j + 1].end(), a.path[i + 1].begin())) {
+          const double n = std::ceil(space.distance(raw[j], raw[j + 1]) / 0.0025);
+          kept_states += static_cast<std::uint64_t>(std::max(n, 1.0));
+        }
+    trials_with_kept += kept_states > 0;
+    EXPECT_EQ(all.counters().config_checks - skip.counters().config_checks, kept_states) << trial;
+    // Without the promise every edge is checked: the same count as `all`.
+    BoxChecker again(2, wall(), 0.01);
+    (void)simplify_path(space, again, raw, s, 0.0025, 40 + trial, false);
+    EXPECT_EQ(again.counters().config_checks, all.counters().config_checks) << trial;
+  }
+  EXPECT_GT(trials_with_kept, 10u);
 }
 
 TEST(PathSimplification, FreeSpaceCollapsesToTheStraightEdge) {

@@ -118,14 +118,20 @@ concept BatchValidityChecker = ValidityChecker<C> &&
   c.check_many(qs, ok);
 };
 
+// Every edge is checked (first_invalid_edge's default).
+struct CheckEveryEdge {
+  bool operator()(std::size_t) const { return false; }
+};
+
 // First edge (index i: the edge p[i] - p[i+1]) that is not valid when checked state by state at
 // spacing <= `resolution` in the space metric: the states t = k/n, k = 1..n, n = ceil(length /
 // resolution), the last one being p[i+1] itself; p[0] is checked first and an invalid p[0]
 // reports edge 0. Returns path.size() when the path is valid (a single valid waypoint is a
-// valid path). `scratch` holds at least nq doubles.
-template <Space S, ValidityChecker C>
+// valid path). `scratch` holds at least nq doubles. Edges i with `known_valid(i)` are not
+// checked (they passed this same check before: post-processing keeps edges of the raw path).
+template <Space S, ValidityChecker C, class KnownValid = CheckEveryEdge>
 std::size_t first_invalid_edge(const S& space, C& checker, const Path& path, double resolution,
-                               ConfigSpan scratch) {
+                               ConfigSpan scratch, KnownValid&& known_valid = {}) {
   AGP_ASSERT(resolution > 0.0, "resolution must be positive, got " << resolution);
   if (path.empty()) return 0;
   if (!checker.is_valid(path[0])) return 0;
@@ -138,6 +144,7 @@ std::size_t first_invalid_edge(const S& space, C& checker, const Path& path, dou
     ok.resize(kBatch);
   }
   for (std::size_t i = 0; i + 1 < path.size(); ++i) {
+    if (known_valid(i)) continue;
     const ConfigView a = path[i], b = path[i + 1];
     const double steps = std::ceil(space.distance(a, b) / resolution);
     if (!(steps < 1e9)) return i;  // non-finite or absurd edge: refuse rather than hang

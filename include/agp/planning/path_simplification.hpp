@@ -8,7 +8,8 @@
 //                 interior waypoint is moved part of the way towards the midpoint of its
 //                 neighbours when both new edges are valid (a Laplacian relaxation; it rounds
 //                 the corners that shortcutting leaves against obstacles);
-// then the result is re-validated at the fine resolution (agp/planning/path.hpp). If that fails
+// then the result is re-validated at the fine resolution (agp/planning/path.hpp; only the edges
+// that shortcutting made, when the caller validated the raw path already). If that fails
 // (an edge the checker accepted clips an obstacle between its samples) the whole step is redone
 // from the raw path with the same random draws, accepting an edge only when it also passes the
 // fine check, so the returned path is valid by construction as well as by the final test.
@@ -66,13 +67,16 @@ struct SimplifySettings {
 namespace internal {
 
 // Random-pair shortcutting in place; `edge_valid(a, b)` decides whether an edge is usable.
-// Pairs found invalid are remembered by waypoint identity, so that an edge is never checked
-// twice (late attempts on a short path would otherwise redraw the same few pairs).
+// `ids` holds each waypoint's identity (its index in the path before shortcutting, set here)
+// and follows the cuts, so that the caller knows which edges are the input's own (consecutive
+// ids). Pairs found invalid are remembered by identity, so that an edge is never checked twice
+// (late attempts on a short path would otherwise redraw the same few pairs).
 template <class EdgeValid>
-void shortcut_path(Path& path, std::uint64_t attempts, Rng& rng, EdgeValid&& edge_valid) {
+void shortcut_path(Path& path, std::uint64_t attempts, Rng& rng, EdgeValid&& edge_valid,
+                   std::vector<std::size_t>& ids) {
   const std::size_t nq = path.nq();
   std::vector<double>& d = path.data();
-  std::vector<std::size_t> ids(path.size());
+  ids.resize(path.size());
   for (std::size_t i = 0; i < ids.size(); ++i) ids[i] = i;
   std::vector<std::pair<std::size_t, std::size_t>> failed;
   for (std::uint64_t k = 0; k < attempts && path.size() > 2; ++k) {
@@ -137,17 +141,26 @@ struct SimplifyOutcome {
   bool valid = false;               // the returned path passed the fine re-validation
 };
 
-// Post-processes `raw` (a path valid at the fine resolution) with random draws from `seed`;
-// returns a path that passed the fine re-validation at `fine_resolution`, or `raw` itself when
-// even the fine-checked redo fails (it cannot unless the checker changes its answers).
+// Post-processes `raw` with random draws from `seed`; returns a path that passed the fine
+// re-validation at `fine_resolution`, or `raw` itself when even the fine-checked redo fails (it
+// cannot unless the checker changes its answers). `raw_fine_valid`: the caller has validated
+// `raw` at `fine_resolution` (the planners do, before post-processing), so the re-validation
+// checks only the edges that shortcutting made; an edge of `raw` kept as it is passed the same
+// check already (with the same checker, whose answers are deterministic). Otherwise every edge
+// is re-validated, and `raw` too when it is returned as it is.
 template <Space S, ValidityChecker C>
 SimplifyOutcome simplify_path(const S& space, C& checker, const Path& raw,
                               const SimplifySettings& settings, double fine_resolution,
-                              std::uint64_t seed) {
+                              std::uint64_t seed, bool raw_fine_valid = false) {
   SimplifyOutcome out;
   std::vector<double> scratch(raw.nq());
+  std::vector<std::size_t> ids;  // of the path being validated; empty: none is raw's own
   auto fine_valid = [&](const Path& p) {
-    return first_invalid_edge(space, checker, p, fine_resolution, ConfigSpan(scratch)) == p.size();
+    const auto is_raw_edge = [&](std::size_t i) {
+      return raw_fine_valid && ids.size() == p.size() && ids[i + 1] == ids[i] + 1;
+    };
+    return first_invalid_edge(space, checker, p, fine_resolution, ConfigSpan(scratch),
+                              is_raw_edge) == p.size();
   };
   if (raw.size() <= 2 || (!settings.shortcut && !settings.smooth)) {
     out.path = raw;
@@ -157,12 +170,17 @@ SimplifyOutcome simplify_path(const S& space, C& checker, const Path& raw,
   auto run = [&](auto&& edge_valid) {
     Path p = raw;
     Rng rng(seed);  // the redo replays the same draws
-    if (settings.shortcut) internal::shortcut_path(p, settings.shortcut_attempts, rng, edge_valid);
+    ids.resize(p.size());
+    for (std::size_t i = 0; i < ids.size(); ++i) ids[i] = i;
+    if (settings.shortcut)
+      internal::shortcut_path(p, settings.shortcut_attempts, rng, edge_valid, ids);
     if (settings.smooth) {
       internal::smooth_path(space, p, settings, edge_valid,
                             [&](ConfigView q) { return checker.is_valid(q); });
+      std::vector<std::size_t> moved;  // waypoints moved: no edge is raw's own any more
       if (settings.shortcut)
-        internal::shortcut_path(p, settings.shortcut_attempts, rng, edge_valid);
+        internal::shortcut_path(p, settings.shortcut_attempts, rng, edge_valid, moved);
+      ids.clear();
     }
     return p;
   };
@@ -181,6 +199,8 @@ SimplifyOutcome simplify_path(const S& space, C& checker, const Path& raw,
     out.valid = fine_valid(out.path);
     if (!out.valid) {
       out.path = raw;
+      ids.resize(raw.size());
+      for (std::size_t i = 0; i < ids.size(); ++i) ids[i] = i;
       out.valid = fine_valid(out.path);
     }
   }

@@ -278,8 +278,10 @@ class QueryRecorder {
     result_.raw_path = raw;
     result_.raw_length = path_length(space, raw);
     if (settings.simplify && raw.size() > 2) {  // a single edge is already as short as it gets
-      SimplifyOutcome s = simplify_path(space, checker, raw, settings.simplification,
-                                        fine_resolution, Rng::derive(settings.seed, 1).next());
+      // The raw path passed validate_candidate at fine_resolution.
+      SimplifyOutcome s =
+          simplify_path(space, checker, raw, settings.simplification, fine_resolution,
+                        Rng::derive(settings.seed, 1).next(), /*raw_fine_valid=*/true);
       AGP_ASSERT(s.valid, "simplification returned a path that fails re-validation");
       result_.path = std::move(s.path);
     } else {
