@@ -154,30 +154,35 @@ SimplifyOutcome simplify_path(const S& space, C& checker, const Path& raw,
                               std::uint64_t seed, bool raw_fine_valid = false) {
   SimplifyOutcome out;
   std::vector<double> scratch(raw.nq());
-  std::vector<std::size_t> ids;  // of the path being validated; empty: none is raw's own
-  auto fine_valid = [&](const Path& p) {
+  // Every edge of p at the fine resolution, or (`kept`: p[i]'s index in raw, or empty when
+  // waypoints moved) only those that are not raw's own when the caller validated raw already.
+  auto fine_valid = [&](const Path& p, const std::vector<std::size_t>& kept) {
     const auto is_raw_edge = [&](std::size_t i) {
-      return raw_fine_valid && ids.size() == p.size() && ids[i + 1] == ids[i] + 1;
+      return raw_fine_valid && kept.size() == p.size() && kept[i + 1] == kept[i] + 1;
     };
     return first_invalid_edge(space, checker, p, fine_resolution, ConfigSpan(scratch),
                               is_raw_edge) == p.size();
   };
+  const std::vector<std::size_t> none;
+  std::vector<std::size_t> raw_ids(raw.size()), ids;
+  for (std::size_t i = 0; i < raw_ids.size(); ++i) raw_ids[i] = i;
   if (raw.size() <= 2 || (!settings.shortcut && !settings.smooth)) {
     out.path = raw;
-    out.valid = fine_valid(out.path);
+    out.valid = fine_valid(out.path, raw_ids);
     return out;
   }
+  // Leaves in `ids` the raw index of each waypoint of the result (empty once smoothing moved
+  // waypoints).
   auto run = [&](auto&& edge_valid) {
     Path p = raw;
     Rng rng(seed);  // the redo replays the same draws
-    ids.resize(p.size());
-    for (std::size_t i = 0; i < ids.size(); ++i) ids[i] = i;
+    ids = raw_ids;
     if (settings.shortcut)
       internal::shortcut_path(p, settings.shortcut_attempts, rng, edge_valid, ids);
     if (settings.smooth) {
       internal::smooth_path(space, p, settings, edge_valid,
                             [&](ConfigView q) { return checker.is_valid(q); });
-      std::vector<std::size_t> moved;  // waypoints moved: no edge is raw's own any more
+      std::vector<std::size_t> moved;
       if (settings.shortcut)
         internal::shortcut_path(p, settings.shortcut_attempts, rng, edge_valid, moved);
       ids.clear();
@@ -185,7 +190,7 @@ SimplifyOutcome simplify_path(const S& space, C& checker, const Path& raw,
     return p;
   };
   out.path = run([&](ConfigView a, ConfigView b) { return checker.is_motion_valid(a, b); });
-  out.valid = fine_valid(out.path);
+  out.valid = fine_valid(out.path, ids);
   if (!out.valid) {
     out.used_fine_fallback = true;
     Path two(static_cast<int>(raw.nq()));
@@ -194,14 +199,12 @@ SimplifyOutcome simplify_path(const S& space, C& checker, const Path& raw,
       two.clear();
       two.push_back(a);
       two.push_back(b);
-      return fine_valid(two);
+      return fine_valid(two, none);  // a candidate edge: never raw's own
     });
-    out.valid = fine_valid(out.path);
+    out.valid = fine_valid(out.path, ids);
     if (!out.valid) {
       out.path = raw;
-      ids.resize(raw.size());
-      for (std::size_t i = 0; i < ids.size(); ++i) ids[i] = i;
-      out.valid = fine_valid(out.path);
+      out.valid = fine_valid(out.path, raw_ids);
     }
   }
   return out;
