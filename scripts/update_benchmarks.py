@@ -121,15 +121,25 @@ def planning_block():
     thesis = run([os.path.join(BIN, "agp"), "report", "--thesis", *dirs[:4]])
     full = run([os.path.join(BIN, "agp"), "report", *dirs])
     strip = lambda text: text.split("\nMachine:")[0].rstrip() + "\n"
-    writes = []
+    writes, experience = [], []
     for d in dirs:
         with open(os.path.join(d, "summary.json")) as f:
             for p in json.load(f)["planners"]:
                 if p["planner"] == "agp":
-                    writes.append(f"{os.path.basename(d)} {p.get('background_write_s', 0):.3f} s")
+                    name = os.path.basename(d)
+                    writes.append(f"{name} {p.get('background_write_s', 0):.3f} s")
+                    parts = [p.get(k, 0.0) for k in ("pick_time_s", "extract_time_s",
+                                                     "insert_time_s")]
+                    total = p["total_time_s"]
+                    experience.append(
+                        f"{name} {sum(parts) / total:.0%} ({parts[0]:.3f} / {parts[1]:.3f} / "
+                        f"{parts[2]:.3f} s of {total:.3f} s)" if total > 0 else f"{name} -")
     note = ("\nAGP's task database commits on its writer thread (write-behind, docs/agp.md), "
             "outside the per-task times below; the writer's total time per run: " +
-            ", ".join(writes) + ".\n")
+            ", ".join(writes) + ".\n\nAGP's own experience work within its per-task times "
+            "(picking the examples with the relevant obstacles / extracting the attractors / "
+            "inserting the task; summary.json `pick_time_s`, `extract_time_s`, "
+            "`insert_time_s`), share of its total: " + ", ".join(experience) + ".\n")
     return (stamp(cmds + ["build/bin/agp report [--thesis] <the folders above>"]) + note +
             "\n#### Table 2.1, thesis beside ours\n\n" + strip(thesis) +
             "\n#### Every planner\n\n" + strip(full))

@@ -149,6 +149,9 @@ int run_bench(const BenchOptions& o) {
       r.attractor_switches = q.attractor_switches;
       r.attractor_skips = q.attractor_skips;
       r.insert_decision = q.insert_decision;
+      r.pick_time_s = q.pick_time_s;
+      r.extract_time_s = q.extract_time_s;
+      r.insert_time_s = q.insert_time_s;
       run.records.push_back(r);
       if (q.status == PlanStatus::kInvalidStart || q.status == PlanStatus::kInvalidGoal ||
           q.status == PlanStatus::kInvalidInput)

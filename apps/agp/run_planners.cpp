@@ -134,6 +134,9 @@ class AgpQueryPlanner final : public QueryPlanner {
     out.attractor_switches = r.plan.stats.attractor_switches;
     out.attractor_skips = r.plan.stats.attractor_skips;
     out.insert_decision = std::string(to_string(r.decision));
+    out.pick_time_s = r.pick_time_s;
+    out.extract_time_s = r.extract_time_s;
+    out.insert_time_s = r.insert_time_s;
     out.raw_path = std::move(r.plan.raw_path);
     out.path = std::move(r.plan.path);
     return out;

@@ -35,6 +35,7 @@ struct QueryOutcome {
   double example_distance = 0.0;
   std::uint64_t attractor_switches = 0, attractor_skips = 0;
   std::string insert_decision;
+  double pick_time_s = 0.0, extract_time_s = 0.0, insert_time_s = 0.0;
 };
 
 struct PlannerOptions {

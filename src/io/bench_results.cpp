@@ -173,6 +173,9 @@ std::vector<PlannerSummary> summarize(const BenchRun& run) {
     double checks = 0, nodes = 0, lj = 0, le = 0;
     for (const auto* r : records_of(run, name)) {
       ++s.tasks;
+      s.pick_time_s += r->pick_time_s;
+      s.extract_time_s += r->extract_time_s;
+      s.insert_time_s += r->insert_time_s;
       ms.push_back(r->time_s * 1e3);
       s.total_time_s += r->time_s;
       checks += static_cast<double>(r->collision_checks);
@@ -233,7 +236,10 @@ void write_bench_outputs(const BenchRun& run, const std::string& dir) {
                              {"mean_path_length_joint", s.mean_path_length_joint},
                              {"mean_path_length_ee_m", s.mean_path_length_ee_m},
                              {"db_entries", s.db_entries},
-                             {"background_write_s", s.background_write_s}});
+                             {"background_write_s", s.background_write_s},
+                             {"pick_time_s", s.pick_time_s},
+                             {"extract_time_s", s.extract_time_s},
+                             {"insert_time_s", s.insert_time_s}});
   }
   {
     const fs::path p = fs::path(dir) / "summary.json";
@@ -246,7 +252,8 @@ void write_bench_outputs(const BenchRun& run, const std::string& dir) {
     auto f = open_out(p);
     f << "planner,task,status,time_s,collision_checks,nodes,iterations,path_length_joint,"
          "path_length_ee_m,db_entries,used_example,search_collision_checks,examples,"
-         "example_distance,attractor_switches,attractor_skips,insert_decision\n";
+         "example_distance,attractor_switches,attractor_skips,insert_decision,pick_time_s,"
+         "extract_time_s,insert_time_s\n";
     f << std::setprecision(9);
     for (const auto& name : run.planners)
       for (const auto* r : records_of(run, name))
@@ -255,7 +262,8 @@ void write_bench_outputs(const BenchRun& run, const std::string& dir) {
           << r->path_length_joint << "," << r->path_length_ee_m << "," << r->db_entries << ","
           << (r->used_example ? 1 : 0) << "," << r->search_collision_checks << "," << r->examples
           << "," << r->example_distance << "," << r->attractor_switches << "," << r->attractor_skips
-          << "," << r->insert_decision << "\n";
+          << "," << r->insert_decision << "," << r->pick_time_s << "," << r->extract_time_s << ","
+          << r->insert_time_s << "\n";
     close_out(f, p);
   }
   {

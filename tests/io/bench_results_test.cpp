@@ -48,6 +48,9 @@ BenchRun make_run() {
     a.attractor_switches = 3;
     a.attractor_skips = 1;
     a.insert_decision = "skipped_similar";
+    a.pick_time_s = 0.25e-3;
+    a.extract_time_s = 0.125e-3;
+    a.insert_time_s = 0.0625e-3;
     a.nodes = 10;
     a.path_length_joint = 2.0;
     a.path_length_ee_m = 0.5;
@@ -58,6 +61,7 @@ BenchRun make_run() {
     r.status = PlanStatus::kSolved;
     r.time_s = 0.004;
     r.db_entries = 0;
+    r.pick_time_s = r.extract_time_s = r.insert_time_s = 0.0;
     r.path_length_joint = 3.0;
     run.records.push_back(r);
   }
@@ -97,6 +101,11 @@ TEST(BenchResults, WritesTheFourFilesWithTheDocumentedKeys) {
                         "mean_path_length_joint", "mean_path_length_ee_m", "db_entries"})
     EXPECT_TRUE(j["planners"][0].contains(k)) << k;
   EXPECT_EQ(j["planners"][0]["solved"], 3);
+  // AGP's experience time, summed over its 4 tasks (exact in binary: 4 x 2^-k ms).
+  EXPECT_DOUBLE_EQ(j["planners"][0]["pick_time_s"].get<double>(), 1e-3);
+  EXPECT_DOUBLE_EQ(j["planners"][0]["extract_time_s"].get<double>(), 0.5e-3);
+  EXPECT_DOUBLE_EQ(j["planners"][0]["insert_time_s"].get<double>(), 0.25e-3);
+  EXPECT_EQ(j["planners"][1]["pick_time_s"].get<double>(), 0.0);
   std::ifstream csv(dir / "tasks.csv");
   std::string line;
   int lines = 0;
@@ -110,11 +119,14 @@ TEST(BenchResults, WritesTheFourFilesWithTheDocumentedKeys) {
   EXPECT_EQ(rows[0],
             "planner,task,status,time_s,collision_checks,nodes,iterations,path_length_joint,"
             "path_length_ee_m,db_entries,used_example,search_collision_checks,examples,"
-            "example_distance,attractor_switches,attractor_skips,insert_decision");
+            "example_distance,attractor_switches,attractor_skips,insert_decision,pick_time_s,"
+            "extract_time_s,insert_time_s");
   // The first agp row: task 0, 100 checks of which 60 by the search, two examples.
   ASSERT_GE(rows.size(), 2u);
   EXPECT_EQ(rows[1].substr(0, 4), "agp,");
-  EXPECT_NE(rows[1].find(",0,60,2,1.5,3,1,skipped_similar"), std::string::npos) << rows[1];
+  EXPECT_NE(rows[1].find(",0,60,2,1.5,3,1,skipped_similar,0.00025,0.000125,6.25e-05"),
+            std::string::npos)
+      << rows[1];
 }
 
 TEST(BenchResults, UnwritableFolderIsAClearError) {

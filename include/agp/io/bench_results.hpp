@@ -33,6 +33,10 @@ struct BenchRecord {
   double example_distance = 0.0;
   std::uint64_t attractor_switches = 0, attractor_skips = 0;
   std::string insert_decision;
+  // AGP: the parts of time_s spent on experience, outside the search and post-processing:
+  // picking the examples (relevant obstacles included), extracting the attractors, inserting
+  // the task (write-behind: queueing it).
+  double pick_time_s = 0.0, extract_time_s = 0.0, insert_time_s = 0.0;
 };
 
 struct PlannerSummary {
@@ -50,6 +54,8 @@ struct PlannerSummary {
   // Time a background thread spent for the planner outside the tasks' timed calls (agp: the
   // task database's write-behind commits), so that it is reported, not hidden.
   double background_write_s = 0.0;
+  // Sums of BenchRecord's pick, extract and insert times (AGP; 0 for the others).
+  double pick_time_s = 0.0, extract_time_s = 0.0, insert_time_s = 0.0;
 };
 
 struct BenchRun {
