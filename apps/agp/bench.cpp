@@ -9,8 +9,10 @@
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <memory>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include "agp/collision/collision_checker.hpp"
 #include "agp/core/error.hpp"
@@ -70,6 +72,10 @@ int run_bench(const BenchOptions& o) {
   const auto names = split_names(o.planners);
   AGP_DEMAND(!names.empty(), "--planners is empty");
   for (const auto& name : names) check_time_limit_for(name, o.time_limit_s);
+  for (std::size_t i = 0; i < names.size(); ++i)
+    AGP_DEMAND(std::find(names.begin(), names.begin() + static_cast<std::ptrdiff_t>(i), names[i]) ==
+                   names.begin() + static_cast<std::ptrdiff_t>(i),
+               "--planners lists '" << names[i] << "' twice");
 
   // Bad AGP settings (the scenario's or --agp) are refused before any planner runs.
   if (std::find(names.begin(), names.end(), "agp") != names.end()) {
@@ -108,10 +114,20 @@ int run_bench(const BenchOptions& o) {
   const bool tty = !o.quiet && isatty(fileno(stderr));
   std::string finish_errors;
 
+  // Every planner has its own checker and experience. The planners take turns task by task
+  // (task i starts with planner i mod P), so that a change of the shared machine's load during
+  // the run hits all of them alike: ratios of totals are measured in the same minutes, not
+  // one planner's sequence after another's.
+  struct Entrant {
+    std::string name;
+    std::unique_ptr<CollisionChecker> checker;
+    std::unique_ptr<QueryPlanner> planner;
+  };
+  std::vector<Entrant> entrants;
   for (const auto& name : names) {
-    CollisionChecker checker(scenario.model, scenario.group, scenario.collision,
-                             scenario.disabled_collisions);
-    checker.set_attached(scenario.attached);
+    auto checker = std::make_unique<CollisionChecker>(
+        scenario.model, scenario.group, scenario.collision, scenario.disabled_collisions);
+    checker->set_attached(scenario.attached);
     PlannerOptions po;
     po.time_limit_s = o.time_limit_s;
     po.max_iterations = o.max_iterations;
@@ -123,15 +139,21 @@ int run_bench(const BenchOptions& o) {
     // The task database commits on its writer thread, as a real-time user would run it; the
     // writer's time is reported as background_write_s beside the planner's.
     po.write_behind_db = true;
-    auto planner = make_planner(name, scenario, checker, po);
-    for (int i = 0; i < n; ++i) {
-      const Task& task = tasks[static_cast<std::size_t>(i)];
+    auto planner = make_planner(name, scenario, *checker, po);
+    entrants.push_back({name, std::move(checker), std::move(planner)});
+  }
+  const std::size_t num = entrants.size();
+  for (int i = 0; i < n; ++i) {
+    const Task& task = tasks[static_cast<std::size_t>(i)];
+    const std::uint64_t task_seed = Rng::derive(seed, static_cast<std::uint64_t>(i)).next();
+    for (std::size_t k = 0; k < num; ++k) {
+      Entrant& e = entrants[(static_cast<std::size_t>(i) + k) % num];
+      CollisionChecker& checker = *e.checker;
       checker.set_environment(task.environment);
-      const std::uint64_t task_seed = Rng::derive(seed, static_cast<std::uint64_t>(i)).next();
-      QueryOutcome q = planner->solve(task, task_seed);
+      QueryOutcome q = e.planner->solve(task, task_seed);
       BenchRecord r;
       r.task = i;
-      r.planner = name;
+      r.planner = e.name;
       r.status = q.status;
       r.time_s = q.time_s;
       r.collision_checks = q.collision_checks;
@@ -155,15 +177,17 @@ int run_bench(const BenchOptions& o) {
       run.records.push_back(r);
       if (q.status == PlanStatus::kInvalidStart || q.status == PlanStatus::kInvalidGoal ||
           q.status == PlanStatus::kInvalidInput)
-        std::cerr << "\nagp bench: " << name << " task " << i << ": " << to_string(q.status) << ": "
-                  << q.message << "\n";
-      progress(name, i + 1, n, tty);
+        std::cerr << "\nagp bench: " << e.name << " task " << i << ": " << to_string(q.status)
+                  << ": " << q.message << "\n";
     }
+    progress("tasks", i + 1, n, tty);
+  }
+  for (Entrant& e : entrants) {
     try {
-      run.background_write_s[name] = planner->finish();
-    } catch (const Error& e) {
+      run.background_write_s[e.name] = e.planner->finish();
+    } catch (const Error& err) {
       // The tasks were planned and are measured: write the results, then fail.
-      finish_errors += name + ": " + e.what() + "\n";
+      finish_errors += e.name + ": " + err.what() + "\n";
     }
   }
   write_bench_outputs(run, o.out);

@@ -125,6 +125,8 @@ TEST_F(CliTest, BadNamesListWhatIsKnown) {
                  "unknown planner 'rrt*' (known: rrtconnect, agp");
   expect_refused({"bench", "--scenario", kScene, "--out", "o", "--planners", "agp,prm"},
                  "unknown planner 'prm'");
+  expect_refused({"bench", "--scenario", kScene, "--out", "o", "--planners", "agp,rrtconnect,agp"},
+                 "--planners lists 'agp' twice");
   expect_refused({"bench", "--scenario", kScene, "--out", "o", "--agp", "h3=1"},
                  "unknown key 'h3'; known: h1 h2 max_distance");
   expect_refused({"bench", "--scenario", kScene, "--out", "o", "--agp", "h1=abc"},
