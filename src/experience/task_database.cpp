@@ -651,24 +651,21 @@ std::size_t TaskIndex::search(ConfigView c_init, ConfigView c_goal, const LocalO
     // arithmetic adds a relative error below (m + 4) 2^-24 (taken 4x, plus 1e-6).
     double max_abs = max_abs_;
     for (std::size_t j = 0; j < dim; ++j) max_abs = std::max(max_abs, std::abs(work[j]));
-    std::vector<float> z_f(dim);
-    for (std::size_t j = 0; j < dim; ++j) z_f[j] = static_cast<float>(work[j]);
+    std::vector<float> work_f(work.size());  // the embedding, then the obstacles
+    for (std::size_t j = 0; j < work.size(); ++j) work_f[j] = static_cast<float>(work[j]);
     const double float_slack = std::sqrt(static_cast<double>(m_)) * max_abs * 0x1p-21 + 1e-9;
     const double float_rslack = static_cast<double>(m_ + 4) * 0x1p-22 + 1e-6;
     // Node obstacle bounds in float: the query's coordinates move by at most |x| 2^-24 each, a
     // distance by sqrt(3) 2 max|x| 2^-24 (taken 4x, over the boxes' coordinates too); float
-    // arithmetic (3 squares, a sum, a root, then a sum over obstacles) stays below 2^-18 of
-    // the sum for the few obstacles of a frame (taken with 1e-6 more).
+    // arithmetic (3 squares, a sum, a root, then a sum over the obstacles) adds a relative
+    // error below (count + 8) 2^-24 (taken 4x, plus 1e-6).
     double obstacle_abs = max_obstacle_abs_;
     for (std::size_t j = dim; j < work.size(); ++j)
       obstacle_abs = std::max(obstacle_abs, std::abs(work[j]));
-    std::vector<float> obstacles_f(work.size() - dim);
-    for (std::size_t j = dim; j < work.size(); ++j)
-      obstacles_f[j - dim] = static_cast<float>(work[j]);
     const double obstacle_slack = std::sqrt(3.0) * obstacle_abs * 0x1p-21 + 1e-9;
     const double obstacle_rslack = static_cast<double>(num_obstacles + 8) * 0x1p-22 + 1e-6;
-    const Query q{work.data(),     z_f.data(),     float_slack,           float_rslack,
-                  c_init,          c_goal,         work.data() + dim,     obstacles_f.data(),
+    const Query q{work.data(),     work_f.data(),  float_slack,           float_rslack,
+                  c_init,          c_goal,         work.data() + dim,     work_f.data() + dim,
                   obstacle_rslack, obstacle_slack, obstacles.init.size(), obstacles.goal.size(),
                   &settings};
 
