@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <iostream>
 #include <memory>
+#include <set>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -72,10 +73,9 @@ int run_bench(const BenchOptions& o) {
   const auto names = split_names(o.planners);
   AGP_DEMAND(!names.empty(), "--planners is empty");
   for (const auto& name : names) check_time_limit_for(name, o.time_limit_s);
-  for (std::size_t i = 0; i < names.size(); ++i)
-    AGP_DEMAND(std::find(names.begin(), names.begin() + static_cast<std::ptrdiff_t>(i), names[i]) ==
-                   names.begin() + static_cast<std::ptrdiff_t>(i),
-               "--planners lists '" << names[i] << "' twice");
+  std::set<std::string> listed;
+  for (const auto& name : names)
+    AGP_DEMAND(listed.insert(name).second, "--planners lists '" << name << "' twice");
 
   // Bad AGP settings (the scenario's or --agp) are refused before any planner runs.
   if (std::find(names.begin(), names.end(), "agp") != names.end()) {
@@ -166,14 +166,7 @@ int run_bench(const BenchOptions& o) {
             end_effector_path_length(scenario, checker.space(), q.path, checker.edge_resolution());
       r.db_entries = q.db_entries;
       r.used_example = q.used_example;
-      r.examples = q.examples;
-      r.example_distance = q.example_distance;
-      r.attractor_switches = q.attractor_switches;
-      r.attractor_skips = q.attractor_skips;
-      r.insert_decision = q.insert_decision;
-      r.pick_time_s = q.pick_time_s;
-      r.extract_time_s = q.extract_time_s;
-      r.insert_time_s = q.insert_time_s;
+      r.experience = q.experience;
       run.records.push_back(r);
       if (q.status == PlanStatus::kInvalidStart || q.status == PlanStatus::kInvalidGoal ||
           q.status == PlanStatus::kInvalidInput)

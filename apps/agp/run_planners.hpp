@@ -12,6 +12,7 @@
 #include "agp/core/status.hpp"
 #include "agp/experience/agp_planner.hpp"
 #include "agp/experience/task_database.hpp"
+#include "agp/io/bench_results.hpp"
 #include "agp/io/scenario.hpp"
 #include "agp/planning/path.hpp"
 
@@ -30,12 +31,7 @@ struct QueryOutcome {
   double path_length_joint = 0.0;
   std::uint64_t db_entries = 0;
   bool used_example = false;
-  // AGP only (see BenchRecord).
-  int examples = 0;
-  double example_distance = 0.0;
-  std::uint64_t attractor_switches = 0, attractor_skips = 0;
-  std::string insert_decision;
-  double pick_time_s = 0.0, extract_time_s = 0.0, insert_time_s = 0.0;
+  ExperienceRecord experience;  // AGP only
 };
 
 struct PlannerOptions {

@@ -173,9 +173,9 @@ std::vector<PlannerSummary> summarize(const BenchRun& run) {
     double checks = 0, nodes = 0, lj = 0, le = 0;
     for (const auto* r : records_of(run, name)) {
       ++s.tasks;
-      s.pick_time_s += r->pick_time_s;
-      s.extract_time_s += r->extract_time_s;
-      s.insert_time_s += r->insert_time_s;
+      s.pick_time_s += r->experience.pick_time_s;
+      s.extract_time_s += r->experience.extract_time_s;
+      s.insert_time_s += r->experience.insert_time_s;
       ms.push_back(r->time_s * 1e3);
       s.total_time_s += r->time_s;
       checks += static_cast<double>(r->collision_checks);
@@ -256,14 +256,16 @@ void write_bench_outputs(const BenchRun& run, const std::string& dir) {
          "extract_time_s,insert_time_s\n";
     f << std::setprecision(9);
     for (const auto& name : run.planners)
-      for (const auto* r : records_of(run, name))
+      for (const auto* r : records_of(run, name)) {
+        const ExperienceRecord& x = r->experience;
         f << r->planner << "," << r->task << "," << to_string(r->status) << "," << r->time_s << ","
           << r->collision_checks << "," << r->nodes << "," << r->iterations << ","
           << r->path_length_joint << "," << r->path_length_ee_m << "," << r->db_entries << ","
-          << (r->used_example ? 1 : 0) << "," << r->search_collision_checks << "," << r->examples
-          << "," << r->example_distance << "," << r->attractor_switches << "," << r->attractor_skips
-          << "," << r->insert_decision << "," << r->pick_time_s << "," << r->extract_time_s << ","
-          << r->insert_time_s << "\n";
+          << (r->used_example ? 1 : 0) << "," << r->search_collision_checks << "," << x.examples
+          << "," << x.example_distance << "," << x.attractor_switches << "," << x.attractor_skips
+          << "," << x.insert_decision << "," << x.pick_time_s << "," << x.extract_time_s << ","
+          << x.insert_time_s << "\n";
+      }
     close_out(f, p);
   }
   {

@@ -43,14 +43,14 @@ BenchRun make_run() {
     a.time_s = 0.001 * (t + 1);
     a.collision_checks = 100 * (t + 1);
     a.search_collision_checks = 60 * (t + 1);
-    a.examples = 2;
-    a.example_distance = 1.5;
-    a.attractor_switches = 3;
-    a.attractor_skips = 1;
-    a.insert_decision = "skipped_similar";
-    a.pick_time_s = 0.25e-3;
-    a.extract_time_s = 0.125e-3;
-    a.insert_time_s = 0.0625e-3;
+    a.experience.examples = 2;
+    a.experience.example_distance = 1.5;
+    a.experience.attractor_switches = 3;
+    a.experience.attractor_skips = 1;
+    a.experience.insert_decision = "skipped_similar";
+    a.experience.pick_time_s = 0.25e-3;
+    a.experience.extract_time_s = 0.125e-3;
+    a.experience.insert_time_s = 0.0625e-3;
     a.nodes = 10;
     a.path_length_joint = 2.0;
     a.path_length_ee_m = 0.5;
@@ -61,7 +61,7 @@ BenchRun make_run() {
     r.status = PlanStatus::kSolved;
     r.time_s = 0.004;
     r.db_entries = 0;
-    r.pick_time_s = r.extract_time_s = r.insert_time_s = 0.0;
+    r.experience = ExperienceRecord{};
     r.path_length_joint = 3.0;
     run.records.push_back(r);
   }

@@ -12,6 +12,20 @@
 
 namespace agp {
 
+// What AGP reports of a query beside the fields every planner has (zeros for the others):
+// the examples handed to guided planning, the closest one's distance (inf: none), attractors
+// reached (Algorithm 2 line 23) and given up (skip_blocked), what line 4 did with the task, and
+// the parts of the query's time spent on experience outside the search and post-processing:
+// picking the examples (relevant obstacles included), extracting the attractors, inserting the
+// task (write-behind: queueing it).
+struct ExperienceRecord {
+  int examples = 0;
+  double example_distance = 0.0;
+  std::uint64_t attractor_switches = 0, attractor_skips = 0;
+  std::string insert_decision;
+  double pick_time_s = 0.0, extract_time_s = 0.0, insert_time_s = 0.0;
+};
+
 struct BenchRecord {
   int task = 0;
   std::string planner;
@@ -27,16 +41,7 @@ struct BenchRecord {
   double path_length_ee_m = 0.0;   // end-effector (tool frame) travel along it, metres
   std::uint64_t db_entries = 0;    // experience size after the task (0 for planners without)
   bool used_example = false;       // AGP: an example task guided the search
-  // AGP: examples handed to guided planning, the closest one's distance (inf: none), attractors
-  // reached (Algorithm 2 line 23) and given up (skip_blocked), what line 4 did with the task.
-  int examples = 0;
-  double example_distance = 0.0;
-  std::uint64_t attractor_switches = 0, attractor_skips = 0;
-  std::string insert_decision;
-  // AGP: the parts of time_s spent on experience, outside the search and post-processing:
-  // picking the examples (relevant obstacles included), extracting the attractors, inserting
-  // the task (write-behind: queueing it).
-  double pick_time_s = 0.0, extract_time_s = 0.0, insert_time_s = 0.0;
+  ExperienceRecord experience;     // AGP
 };
 
 struct PlannerSummary {
