@@ -76,16 +76,24 @@ TEST(PathSimplification, ValidatedRawEdgesAreNotCheckedTwice) {
     const SimplifyOutcome b = simplify_path(space, skip, raw, s, 0.0025, 40 + trial, true);
     ASSERT_TRUE(a.valid && b.valid) << trial;
     ASSERT_TRUE(a.path == b.path) << trial;
-    std::uint64_t kept_states = 0;
+    std::uint64_t kept_states = 0, kept_edges = 0;
     for (std::size_t i = 0; i + 1 < a.path.size(); ++i)
       for (std::size_t j = 0; j + 1 < raw.size(); ++j)
         if (std::equal(raw[j].begin(), raw[j].end(), a.path[i].begin()) &&
             std::equal(raw[j + 1].begin(), raw[j + 1].end(), a.path[i + 1].begin())) {
           const double n = std::ceil(space.distance(raw[j], raw[j + 1]) / 0.0025);
           kept_states += static_cast<std::uint64_t>(std::max(n, 1.0));
+          ++kept_edges;
         }
     trials_with_kept += kept_states > 0;
-    EXPECT_EQ(all.counters().config_checks - skip.counters().config_checks, kept_states) << trial;
+    // The promise also says every waypoint is valid and every new edge passed is_motion_valid:
+    // p[0] and each new edge's end waypoint are not checked again either (BoxChecker does not
+    // say how it segments an edge, so no other state is skipped).
+    ASSERT_FALSE(a.used_fine_fallback) << trial;
+    const std::uint64_t new_edges = (a.path.size() - 1) - kept_edges;
+    EXPECT_EQ(all.counters().config_checks - skip.counters().config_checks,
+              kept_states + 1 + new_edges)
+        << trial;
     // Without the promise every edge is checked: the same count as `all`.
     BoxChecker again(2, wall(), 0.01);
     (void)simplify_path(space, again, raw, s, 0.0025, 40 + trial, false);
@@ -157,6 +165,88 @@ TEST(PathSimplification, FineRevalidationCatchesWhatTheCheckerMissed) {
     EXPECT_FALSE(test::path_hits_boxes(out.path, thin, 0.0125 / 2.0)) << trial;
   }
   EXPECT_GT(fallbacks, 0);
+}
+
+// PathHistory::kCheckerAccepted: an edge the checker accepted is re-validated only between its
+// own states. Checked against an independent computation on single edges of every length (zero
+// and shorter than the coarse spacing included) at an integer and a non-integer ratio of the
+// two resolutions: no state the checker or a waypoint already covered is checked again, the
+// union of the checker's states and the new ones is spaced <= the fine resolution, never more
+// states are checked than without the promise, and on long edges fewer.
+TEST(PathValidation, CheckerAcceptedEdgesAddOnlyTheStatesBetween) {
+  const BoxSpace space(2, 0.0, 1.0);
+  const double coarse = 0.01;
+  Rng rng(11);
+  for (const double fine : {coarse / 4.0, 0.003}) {
+    std::uint64_t plain_long = 0, checked_long = 0;
+    for (int trial = 0; trial < 400; ++trial) {
+      test::SegmentingBoxChecker checker(2, {}, coarse);
+      const std::vector<double> a{rng.uniform(0.0, 1.0), rng.uniform(0.0, 1.0)};
+      const double length = trial % 10 == 0 ? 0.0 : coarse * rng.uniform(0.0, 40.0);
+      const double angle = rng.uniform(0.0, 6.283185307179586);
+      const std::vector<double> b{a[0] + length * std::cos(angle), a[1] + length * std::sin(angle)};
+      Path p(2);
+      p.push_back(a);
+      p.push_back(b);
+      ASSERT_TRUE(checker.is_motion_valid(p[0], p[1]));
+      std::vector<double> scratch(2);
+      ASSERT_EQ(first_invalid_edge(space, checker, p, fine, ConfigSpan(scratch), CheckEveryEdge{},
+                                   PathHistory::kCheckerAccepted),
+                2u);
+      // Parameters along the edge: the checker's own states, the endpoints, the new ones.
+      const int nc = checker.motion_segments(p[0], p[1]);
+      std::vector<double> covered{0.0, 1.0};
+      for (int j = 1; j < nc; ++j) covered.push_back(static_cast<double>(j) / nc);
+      std::vector<double> added;
+      for (const auto& q : checker.checked) {
+        ASSERT_GT(length, 0.0) << trial;
+        added.push_back(((q[0] - a[0]) * (b[0] - a[0]) + (q[1] - a[1]) * (b[1] - a[1])) /
+                        (length * length));
+      }
+      for (const double t : added)
+        for (const double c : covered) EXPECT_GT(std::abs(t - c) * length, 1e-12) << trial;
+      std::vector<double> all = covered;
+      all.insert(all.end(), added.begin(), added.end());
+      std::sort(all.begin(), all.end());
+      for (std::size_t i = 1; i < all.size(); ++i)
+        EXPECT_LE((all[i] - all[i - 1]) * length, fine * (1.0 + 1e-9)) << trial;
+      const double n = std::max(1.0, std::ceil(length / fine));
+      const auto plain = static_cast<std::uint64_t>(n) - 1;  // interior states, waypoints known
+      EXPECT_LE(added.size(), plain) << trial;
+      if (length >= 8.0 * coarse) {
+        plain_long += plain;
+        checked_long += added.size();
+      }
+    }
+    // A ratio of 4 saves a quarter of the states of a long edge; 3.33 rounds the grid up to 4
+    // per checker segment and saves about a tenth.
+    ASSERT_GT(plain_long, 0u);
+    const double bound = fine == coarse / 4.0 ? 0.8 : 0.95;
+    EXPECT_LT(static_cast<double>(checked_long), bound * static_cast<double>(plain_long)) << fine;
+  }
+}
+
+// The promise skips states, never the check: a wall thinner than the checker's spacing, which
+// its edge check steps over, is still found between its states.
+TEST(PathValidation, CheckerAcceptedEdgesStillFindAThinWall) {
+  const BoxSpace space(2, 0.0, 1.0);
+  const std::vector<test::Box> thin{test::Box{{0.5, 0.0}, {0.504, 1.0}}};
+  Rng rng(12);
+  int stepped_over = 0;
+  for (int trial = 0; trial < 300; ++trial) {
+    test::SegmentingBoxChecker checker(2, thin, 0.01);
+    Path p(2);
+    p.push_back(std::vector<double>{rng.uniform(0.3, 0.49), rng.uniform(0.1, 0.9)});
+    p.push_back(std::vector<double>{rng.uniform(0.51, 0.7), rng.uniform(0.1, 0.9)});
+    if (!checker.is_motion_valid(p[0], p[1])) continue;  // the coarse check saw the wall
+    ++stepped_over;
+    std::vector<double> scratch(2);
+    EXPECT_EQ(first_invalid_edge(space, checker, p, 0.0025, ConfigSpan(scratch), CheckEveryEdge{},
+                                 PathHistory::kCheckerAccepted),
+              0u)
+        << trial;
+  }
+  EXPECT_GT(stepped_over, 50);
 }
 
 TEST(PathSimplification, FirstInvalidEdgeFindsTheEdge) {

@@ -118,6 +118,23 @@ class BoxChecker {
   ToyCounters counters_;
 };
 
+// BoxChecker that says how it segments an edge (as agp::CollisionChecker::motion_segments does)
+// and records every configuration is_valid checks, for tests of what a fine re-validation asks.
+class SegmentingBoxChecker : public BoxChecker {
+ public:
+  using BoxChecker::BoxChecker;
+  int motion_segments(ConfigView a, ConfigView b) const {
+    double d = 0.0;
+    for (std::size_t i = 0; i < a.size(); ++i) d += (a[i] - b[i]) * (a[i] - b[i]);
+    return std::max(1, static_cast<int>(std::ceil(std::sqrt(d) / edge_resolution())));
+  }
+  bool is_valid(ConfigView q) {
+    checked.emplace_back(q.begin(), q.end());
+    return BoxChecker::is_valid(q);
+  }
+  std::vector<std::vector<double>> checked;
+};
+
 // A wall across coordinate 0 at [x0, x1] with a square gap of half-width `gap` around 0.5 in
 // coordinates 1 .. gap_dims (the narrow passage of thesis figure 2.3(b), in n dimensions).
 inline std::vector<Box> wall_with_gap(int nq, double x0, double x1, double gap, int gap_dims = 1) {

@@ -123,18 +123,67 @@ struct CheckEveryEdge {
   bool operator()(std::size_t) const { return false; }
 };
 
+// Checkers that say how many segments their edge check uses (agp::CollisionChecker: states
+// t = i/n, i = 1..n-1, n = motion_segments(a, b)).
+template <class C>
+concept SegmentCountingChecker = requires(const C& c, ConfigView a, ConfigView b) {
+  { c.motion_segments(a, b) } -> std::convertible_to<int>;
+};
+
+// What first_invalid_edge may assume of a path.
+enum class PathHistory : std::uint8_t {
+  kUnchecked,  // nothing: every waypoint and every state is checked
+  // Every waypoint passed checker.is_valid and every edge checker.is_motion_valid (the
+  // planners' paths: tree nodes, tree edges and bridges, shortcuts that passed the checker).
+  // The waypoints are not checked again, and when the checker says how it segments an edge, the
+  // fine states are laid on a refinement of its grid and its own states are not checked again:
+  // the fine check then adds only the states between them (about a quarter fewer at the
+  // default divisor of 4), with the same spacing bound. Requires that the checker interpolate as
+  // `space` does (agp::CollisionChecker uses the same ConfigSpace interpolation).
+  kCheckerAccepted,
+};
+
+namespace internal {
+
+// The fine states of one edge: t = k / total for k = 1 .. last, without the multiples of
+// `stride` (states the checker checked already) when stride > 0.
+struct EdgeGrid {
+  std::size_t total = 1;
+  std::size_t last = 1;
+  std::size_t stride = 0;
+  std::size_t count() const { return last - (stride > 0 ? last / stride : 0); }
+};
+
+// n: the fine segment count ceil(length / resolution) (>= 1); nc: the checker's own segment
+// count for the edge, 0 if unknown; accepted: PathHistory::kCheckerAccepted.
+inline EdgeGrid fine_edge_grid(std::size_t n, std::size_t nc, bool accepted) {
+  if (!accepted) return {n, n, 0};                 // k = 1..n, the end waypoint included
+  EdgeGrid plain{n, n - 1, 0};                     // the end waypoint is known valid
+  if (nc < 2) return plain;                        // the checker checked no state inside
+  const std::size_t m = nc * ((n + nc - 1) / nc);  // smallest multiple of nc >= n: spacing <=
+  EdgeGrid aligned{m, m - 1, m / nc};              // the required one, nc states known valid
+  return aligned.count() < plain.count() ? aligned : plain;
+}
+
+}  // namespace internal
+
 // First edge (index i: the edge p[i] - p[i+1]) that is not valid when checked state by state at
 // spacing <= `resolution` in the space metric: the states t = k/n, k = 1..n, n = ceil(length /
 // resolution), the last one being p[i+1] itself; p[0] is checked first and an invalid p[0]
 // reports edge 0. Returns path.size() when the path is valid (a single valid waypoint is a
 // valid path). `scratch` holds at least nq doubles. Edges i with `known_valid(i)` are not
 // checked (they passed this same check before: post-processing keeps edges of the raw path).
+// With PathHistory::kCheckerAccepted only the states the checker has not seen are checked
+// (above): the waypoints are skipped, and the grid may be a finer one (n rounded up to a
+// multiple of the checker's own segment count) that contains the checker's states.
 template <Space S, ValidityChecker C, class KnownValid = CheckEveryEdge>
 std::size_t first_invalid_edge(const S& space, C& checker, const Path& path, double resolution,
-                               ConfigSpan scratch, KnownValid&& known_valid = {}) {
+                               ConfigSpan scratch, KnownValid&& known_valid = {},
+                               PathHistory history = PathHistory::kUnchecked) {
   AGP_ASSERT(resolution > 0.0, "resolution must be positive, got " << resolution);
   if (path.empty()) return 0;
-  if (!checker.is_valid(path[0])) return 0;
+  const bool accepted = history == PathHistory::kCheckerAccepted;
+  if (!accepted && !checker.is_valid(path[0])) return 0;
   const std::size_t nq = path.nq();
   constexpr std::size_t kBatch = 32;
   std::vector<double> batch;
@@ -149,29 +198,40 @@ std::size_t first_invalid_edge(const S& space, C& checker, const Path& path, dou
     const double steps = std::ceil(space.distance(a, b) / resolution);
     if (!(steps < 1e9)) return i;  // non-finite or absurd edge: refuse rather than hang
     const std::size_t n = steps < 1.0 ? 1 : static_cast<std::size_t>(steps);
+    std::size_t nc = 0;
+    if constexpr (SegmentCountingChecker<C>) {
+      if (accepted) nc = static_cast<std::size_t>(std::max(checker.motion_segments(a, b), 1));
+    }
+    const internal::EdgeGrid grid = internal::fine_edge_grid(n, nc, accepted);
+    const auto state = [&](std::size_t k, ConfigSpan q) {
+      if (k == grid.total) {
+        std::copy(b.begin(), b.end(), q.begin());
+      } else {
+        space.interpolate(a, b, static_cast<double>(k) / static_cast<double>(grid.total), q);
+      }
+    };
+    const auto skipped = [&](std::size_t k) { return grid.stride > 0 && k % grid.stride == 0; };
     if constexpr (BatchValidityChecker<C>) {
-      for (std::size_t k0 = 1; k0 <= n; k0 += kBatch) {
-        const std::size_t m = std::min(kBatch, n + 1 - k0);
-        for (std::size_t j = 0; j < m; ++j) {
-          const std::size_t k = k0 + j;
-          const ConfigSpan q(batch.data() + j * nq, nq);
-          if (k == n) {
-            std::copy(b.begin(), b.end(), q.begin());
-          } else {
-            space.interpolate(a, b, static_cast<double>(k) / static_cast<double>(n), q);
-          }
+      std::size_t k = 1;
+      while (k <= grid.last) {
+        std::size_t m = 0;
+        for (; m < kBatch && k <= grid.last; ++k) {
+          if (skipped(k)) continue;
+          state(k, ConfigSpan(batch.data() + m * nq, nq));
+          ++m;
         }
+        if (m == 0) break;
         checker.check_many(std::span<const double>(batch.data(), m * nq),
                            std::span<std::uint8_t>(ok.data(), m));
         for (std::size_t j = 0; j < m; ++j)
           if (ok[j] == 0) return i;
       }
     } else {
-      for (std::size_t k = 1; k < n; ++k) {
-        space.interpolate(a, b, static_cast<double>(k) / static_cast<double>(n), scratch);
+      for (std::size_t k = 1; k <= grid.last; ++k) {
+        if (skipped(k)) continue;
+        state(k, scratch);
         if (!checker.is_valid(ConfigView(scratch))) return i;
       }
-      if (!checker.is_valid(b)) return i;
     }
   }
   return path.size();

@@ -156,12 +156,17 @@ SimplifyOutcome simplify_path(const S& space, C& checker, const Path& raw,
   std::vector<double> scratch(raw.nq());
   // Every edge of p at the fine resolution, or (`kept`: p[i]'s index in raw, or empty when
   // waypoints moved) only those that are not raw's own when the caller validated raw already.
+  // Then every waypoint is known valid (raw's, or smoothing's, which passed is_valid) and every
+  // other edge passed is_motion_valid before it was kept: the fine check adds only the states
+  // between the checker's own (PathHistory::kCheckerAccepted).
+  const PathHistory history =
+      raw_fine_valid ? PathHistory::kCheckerAccepted : PathHistory::kUnchecked;
   auto fine_valid = [&](const Path& p, const std::vector<std::size_t>& kept) {
     const auto is_raw_edge = [&](std::size_t i) {
       return raw_fine_valid && kept.size() == p.size() && kept[i + 1] == kept[i] + 1;
     };
-    return first_invalid_edge(space, checker, p, fine_resolution, ConfigSpan(scratch),
-                              is_raw_edge) == p.size();
+    return first_invalid_edge(space, checker, p, fine_resolution, ConfigSpan(scratch), is_raw_edge,
+                              history) == p.size();
   };
   const std::vector<std::size_t> none;
   std::vector<std::size_t> raw_ids(raw.size()), ids;

@@ -209,8 +209,10 @@ template <Space S, ValidityChecker C, class NN>
 bool validate_candidate(const S& space, C& checker, PlannerWorkspace<NN>& ws, NodeIndex a,
                         NodeIndex b, bool b_duplicates_a, double fine_resolution,
                         PlannerStats& stats) {
+  // Tree nodes passed is_valid, tree edges and the bridge is_motion_valid.
   const std::size_t i =
-      first_invalid_edge(space, checker, ws.path, fine_resolution, ConfigSpan(ws.q_scratch));
+      first_invalid_edge(space, checker, ws.path, fine_resolution, ConfigSpan(ws.q_scratch),
+                         CheckEveryEdge{}, PathHistory::kCheckerAccepted);
   if (i == ws.path.size()) return true;
   ++stats.fine_validation_failures;
   const auto la = ws.labels[i];
