@@ -6,7 +6,9 @@
 #include <benchmark/benchmark.h>
 
 #include <string>
+#include <vector>
 
+#include "agp/collision/collision_checker.hpp"
 #include "agp/io/scenario.hpp"
 
 namespace {
@@ -63,6 +65,40 @@ void BM_Make200HumanoidTasks(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_Make200HumanoidTasks)->Unit(benchmark::kMillisecond)->Iterations(3);
+
+// The thesis scenes' 200 tasks; (c) and (d) hold a book, whose checker data every environment
+// the generator tries is rebuilt with.
+void BM_Make200ThesisTasks(benchmark::State& state, const char* file) {
+  const agp::Scenario s = agp::load_scenario(kScenarios + file);
+  for (auto _ : state) {
+    auto tasks = agp::make_tasks(s, s.default_seed, 200);
+    benchmark::DoNotOptimize(tasks.data());
+  }
+}
+BENCHMARK_CAPTURE(BM_Make200ThesisTasks, thesis_a, "thesis_a.yaml")
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(2);
+BENCHMARK_CAPTURE(BM_Make200ThesisTasks, thesis_d, "thesis_d.yaml")
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(2);
+
+// CollisionChecker::set_environment with a task's obstacles, as agp bench does before every
+// query (cycling through 16 tasks of the default seed), with the scene's held object attached.
+void BM_SetEnvironment(benchmark::State& state, const char* file) {
+  const agp::Scenario s = agp::load_scenario(kScenarios + file);
+  const std::vector<agp::Task> tasks = agp::make_tasks(s, s.default_seed, 16);
+  agp::CollisionChecker checker(s.model, s.group, s.collision, s.disabled_collisions);
+  checker.set_attached(s.attached);
+  std::size_t i = 0;
+  for (auto _ : state) {
+    checker.set_environment(tasks[i++ % tasks.size()].environment);
+    benchmark::ClobberMemory();
+  }
+  state.counters["obstacles"] = static_cast<double>(tasks[0].environment.obstacles.size());
+}
+BENCHMARK_CAPTURE(BM_SetEnvironment, thesis_a, "thesis_a.yaml")->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_SetEnvironment, thesis_c_book, "thesis_c.yaml")->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_SetEnvironment, thesis_d_book, "thesis_d.yaml")->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 

@@ -669,7 +669,7 @@ void CollisionChecker::set_environment(const Environment& environment) {
   }
   st.environment = environment;
   st.allowed = std::move(allowed);
-  set_attached(st.attached);  // rebuilds the kernel data
+  rebuild_program();  // the held object's sphere cover is kept: it depends on the object only
 }
 
 void CollisionChecker::set_attached(std::optional<AttachedObject> object) {
@@ -677,7 +677,6 @@ void CollisionChecker::set_attached(std::optional<AttachedObject> object) {
   State& st = *state_;
   const Model& m = s.model;
   const double e = s.settings.max_sphere_excess;
-  const double margin = s.settings.numeric_margin;
   st.attached_spheres.clear();
   if (object) {
     AGP_DEMAND(object->link >= 0 && object->link < m.num_links(),
@@ -692,6 +691,16 @@ void CollisionChecker::set_attached(std::optional<AttachedObject> object) {
     st.attached_spheres = sphere_cover(object->geometry, e);
   }
   st.attached = std::move(object);
+  rebuild_program();
+}
+
+// The kernel's program (links, chunks, spheres, link pairs, obstacle sets, static contacts)
+// from the model, the environment and the held object with its sphere cover (set_attached).
+void CollisionChecker::rebuild_program() {
+  const Shared& s = *shared_;
+  State& st = *state_;
+  const Model& m = s.model;
+  const double margin = s.settings.numeric_margin;
   const bool has_obj = st.attached.has_value();
   const int obj_link = has_obj ? st.attached->link : -1;
   const bool obj_moving = has_obj && s.moving[static_cast<std::size_t>(obj_link)];

@@ -162,11 +162,25 @@ void build(std::vector<BvhNode>& nodes, const Item** b, const Item** e) {
   const Vec3 e_axis = bd.R.col(axis);
   std::sort(b, e,
             [&](const Item* x, const Item* y) { return e_axis.dot(x->c) < e_axis.dot(y->c); });
+  // The two sides' boxes for every cut from prefix and suffix sweeps (min and max are exact,
+  // so each box is the one bound_in would give for that side).
+  std::vector<Bound> prefix;
+  prefix.reserve(static_cast<std::size_t>(n));
+  for (int k = 0; k < n; ++k) prefix.push_back(bound_in(bd.R, b + k, b + k + 1));
+  std::vector<Bound> suffix = prefix;
+  for (std::size_t k = 1; k < prefix.size(); ++k) {
+    prefix[k].lo = prefix[k].lo.cwiseMin(prefix[k - 1].lo);
+    prefix[k].hi = prefix[k].hi.cwiseMax(prefix[k - 1].hi);
+  }
+  for (std::size_t k = suffix.size() - 1; k-- > 0;) {
+    suffix[k].lo = suffix[k].lo.cwiseMin(suffix[k + 1].lo);
+    suffix[k].hi = suffix[k].hi.cwiseMax(suffix[k + 1].hi);
+  }
   int cut = n / 2;
   double best = std::numeric_limits<double>::infinity();
   for (int k = 1; k < n; ++k) {
-    const double cost =
-        bound_in(bd.R, b, b + k).area() * k + bound_in(bd.R, b + k, e).area() * (n - k);
+    const auto uk = static_cast<std::size_t>(k);
+    const double cost = prefix[uk - 1].area() * k + suffix[uk].area() * (n - k);
     if (cost < best) {
       best = cost;
       cut = k;

@@ -11,6 +11,7 @@
 
 #include <cstdio>
 #include <string>
+#include <vector>
 
 #include "agp/collision/collision_checker.hpp"
 #include "agp/core/random.hpp"
@@ -24,14 +25,16 @@
 namespace agp {
 namespace {
 
-std::string scenario_path(const std::string& name) { return std::string(AGP_SOURCE_DIR) + "/scenarios/" + name; }
+std::string scenario_path(const std::string& name) {
+  return std::string(AGP_SOURCE_DIR) + "/scenarios/" + name;
+}
 
 struct OracleStats {
   int samples = 0;
-  int ours = 0;      // in collision for the sphere model
-  int fcl = 0;       // in collision for FCL
-  int missed = 0;    // fcl && !ours
-  int false_pos = 0; // ours && !fcl
+  int ours = 0;       // in collision for the sphere model
+  int fcl = 0;        // in collision for FCL
+  int missed = 0;     // fcl && !ours
+  int false_pos = 0;  // ours && !fcl
 };
 
 #ifdef AGP_HAVE_FCL
@@ -41,13 +44,17 @@ OracleStats compare(CollisionChecker& checker, FclChecker& fcl, int samples, std
   Rng rng(seed);
   std::vector<double> qs(static_cast<std::size_t>(samples * nq));
   for (int i = 0; i < samples; ++i)
-    checker.space().sample_uniform(rng, std::span<double>(qs).subspan(static_cast<std::size_t>(i * nq), static_cast<std::size_t>(nq)));
+    checker.space().sample_uniform(rng,
+                                   std::span<double>(qs).subspan(static_cast<std::size_t>(i * nq),
+                                                                 static_cast<std::size_t>(nq)));
   std::vector<std::uint8_t> batch(static_cast<std::size_t>(samples));
   checker.check_many(qs, batch);
   for (int i = 0; i < samples; ++i) {
-    const ConfigView q(qs.data() + static_cast<std::ptrdiff_t>(i) * nq, static_cast<std::size_t>(nq));
+    const ConfigView q(qs.data() + static_cast<std::ptrdiff_t>(i) * nq,
+                       static_cast<std::size_t>(nq));
     const bool valid = checker.is_valid(q);
-    EXPECT_EQ(valid, batch[static_cast<std::size_t>(i)] == 1) << "scalar and batch differ at sample " << i;
+    EXPECT_EQ(valid, batch[static_cast<std::size_t>(i)] == 1)
+        << "scalar and batch differ at sample " << i;
     const bool fcl_hit = fcl.in_collision(q);
     ++st.samples;
     st.ours += valid ? 0 : 1;
@@ -56,8 +63,8 @@ OracleStats compare(CollisionChecker& checker, FclChecker& fcl, int samples, std
       ++st.missed;
       if (st.missed <= 5) {
         const auto c = fcl.contacts(q);
-        ADD_FAILURE() << "missed collision at sample " << i << ": FCL says " << c.front().first << " - "
-                      << c.front().second;
+        ADD_FAILURE() << "missed collision at sample " << i << ": FCL says " << c.front().first
+                      << " - " << c.front().second;
       }
     }
     st.false_pos += (!valid && !fcl_hit) ? 1 : 0;
@@ -66,12 +73,14 @@ OracleStats compare(CollisionChecker& checker, FclChecker& fcl, int samples, std
 }
 
 void report(const char* name, const CollisionChecker& c, const OracleStats& s) {
-  std::printf("  %-32s %5d samples, %3d spheres, %2d obstacles, %3d checked pairs: ours %.3f, FCL %.3f in collision, "
-              "missed %d, false positives %.4f of samples (%.4f of FCL-free)\n",
-              name, s.samples, c.num_spheres(), c.num_obstacles(), c.count_pairs(PairRule::kChecked),
-              static_cast<double>(s.ours) / s.samples, static_cast<double>(s.fcl) / s.samples, s.missed,
-              static_cast<double>(s.false_pos) / s.samples,
-              static_cast<double>(s.false_pos) / std::max(1, s.samples - s.fcl));
+  std::printf(
+      "  %-32s %5d samples, %3d spheres, %2d obstacles, %3d checked pairs: ours %.3f, FCL %.3f in "
+      "collision, "
+      "missed %d, false positives %.4f of samples (%.4f of FCL-free)\n",
+      name, s.samples, c.num_spheres(), c.num_obstacles(), c.count_pairs(PairRule::kChecked),
+      static_cast<double>(s.ours) / s.samples, static_cast<double>(s.fcl) / s.samples, s.missed,
+      static_cast<double>(s.false_pos) / s.samples,
+      static_cast<double>(s.false_pos) / std::max(1, s.samples - s.fcl));
 }
 
 void check_scene(const char* name, CollisionChecker& c, int samples, std::uint64_t seed) {
@@ -117,6 +126,36 @@ TEST(FclOracle, HumanoidHoldingABook) {
   check_scene("humanoid holding a book", c, 10000, 23);
 }
 
+// set_environment keeps the held object (its sphere cover is computed once, by set_attached):
+// a checker that held the book through two environments answers as one given the last
+// environment first and the book after, and stays conservative against FCL.
+TEST(FclOracle, HeldBookThroughEnvironmentChanges) {
+  const Scenario sc = load_scenario(scenario_path("thesis_d.yaml"));
+  ASSERT_TRUE(sc.attached.has_value());
+  const std::vector<Task> tasks = make_tasks(sc, sc.default_seed, 2);
+  CollisionChecker kept(sc.model, sc.group, sc.collision, sc.disabled_collisions);
+  kept.set_attached(sc.attached);
+  kept.set_environment(tasks[0].environment);
+  kept.set_environment(tasks[1].environment);
+  CollisionChecker fresh(sc.model, sc.group, sc.collision, sc.disabled_collisions);
+  fresh.set_environment(tasks[1].environment);
+  fresh.set_attached(sc.attached);
+  ASSERT_EQ(kept.num_spheres(), fresh.num_spheres());
+  ASSERT_GT(kept.num_spheres(), kept.num_robot_spheres());
+  Rng rng(25);
+  std::vector<double> q(static_cast<std::size_t>(kept.group().nq));
+  int invalid = 0;
+  for (int i = 0; i < 3000; ++i) {
+    kept.space().sample_uniform(rng, q);
+    const bool a = kept.is_valid(q);
+    EXPECT_EQ(a, fresh.is_valid(q)) << "sample " << i;
+    invalid += a ? 0 : 1;
+  }
+  EXPECT_GT(invalid, 30);
+  EXPECT_LT(invalid, 2970);
+  check_scene("thesis_d book, environment changed", kept, 5000, 26);
+}
+
 TEST(FclOracle, PandaBookshelfTall) {
   const Scenario sc = load_scenario(scenario_path("panda_bookshelf_tall.yaml"));
   CollisionChecker c = checker_for(sc);
@@ -155,7 +194,7 @@ TEST(FclOracle, SelfCollisionPairsOfTheRealModels) {
     return PairRule::kOff;
   };
   (void)m;
-  EXPECT_EQ(rule(h, "RightUpperArm", "RightForeArm"), PairRule::kAdjacent);  // via RightForeArm_f1
+  EXPECT_EQ(rule(h, "RightUpperArm", "RightForeArm"), PairRule::kAdjacent);   // via RightForeArm_f1
   EXPECT_EQ(rule(h, "RightShoulder", "RightUpperArm"), PairRule::kAdjacent);  // via _f1, _f2
   EXPECT_EQ(rule(h, "RightForeArm", "RightHand"), PairRule::kAdjacent);
   EXPECT_EQ(rule(h, "T8", "RightShoulder"), PairRule::kAdjacent);
@@ -171,8 +210,9 @@ TEST(FclOracle, SelfCollisionPairsOfTheRealModels) {
   EXPECT_EQ(rule(p, "panda_link6", "panda_link7"), PairRule::kAdjacent);
   EXPECT_EQ(rule(p, "panda_hand", "panda_leftfinger"), PairRule::kAdjacent);
   std::printf("  panda_arm pairs: %d checked, %d adjacent, %d srdf, %d never, %d always\n",
-              p.count_pairs(PairRule::kChecked), p.count_pairs(PairRule::kAdjacent), p.count_pairs(PairRule::kSrdf),
-              p.count_pairs(PairRule::kNever), p.count_pairs(PairRule::kAlways));
+              p.count_pairs(PairRule::kChecked), p.count_pairs(PairRule::kAdjacent),
+              p.count_pairs(PairRule::kSrdf), p.count_pairs(PairRule::kNever),
+              p.count_pairs(PairRule::kAlways));
   EXPECT_GT(p.count_pairs(PairRule::kChecked), 0);
 }
 #endif

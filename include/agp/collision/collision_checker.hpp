@@ -109,8 +109,9 @@ class CollisionChecker {
   CollisionChecker& operator=(CollisionChecker&&) noexcept;
   ~CollisionChecker();
 
-  // Replaces the obstacles (cheap: tens of microseconds for tens of obstacles). Validates the
-  // obstacles and the allowed contacts' names.
+  // Replaces the obstacles: rebuilds the obstacle sets, not the held object's sphere cover
+  // (set_attached computes it once); 60-200 us for the humanoid with 3-14 obstacles
+  // (docs/collision.md). Validates the obstacles and the allowed contacts' names.
   void set_environment(const Environment& environment);
   // Attaches (or with nullopt removes) a held object; its link and touch links are link indices.
   void set_attached(std::optional<AttachedObject> object);
@@ -179,6 +180,8 @@ class CollisionChecker {
   struct State;
 
  private:
+  void rebuild_program();
+
   std::shared_ptr<const Shared> shared_;
   std::unique_ptr<State> state_;
 };
