@@ -88,7 +88,7 @@ void BM_FkMovingLinks(benchmark::State& state, const char* which, bool ball) {
   state.counters["links"] = static_cast<double>(s.moving.size());
 }
 
-// Group configuration -> tool pose (to_full + full sweep).
+// Group configuration -> tool pose (to_full + the tool chain's links).
 void BM_EndEffectorPose(benchmark::State& state, const char* which, bool ball) {
   const Setup& s = setup(which, ball);
   Data d(s.model);

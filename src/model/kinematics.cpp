@@ -184,10 +184,31 @@ void group_forward_kinematics(const Model& model, const Group& group, ConfigView
       model, ConfigView(data.q_full.data(), static_cast<std::size_t>(data.q_full.size())), data);
 }
 
+namespace {
+
+// Link k and its ancestors, root first (each from its parent's pose, computed just before).
+void chain_forward_kinematics(const Model& model, int k, const double* q_full, Data& data) {
+  const auto ku = static_cast<std::size_t>(k);
+  const Joint& j = model.joints()[ku];
+  if (k == 0) {
+    data.X_PL[0] = j.X_PJ;
+    data.X_WL[0] = j.X_PJ;
+    return;
+  }
+  chain_forward_kinematics(model, j.parent_link, q_full, data);
+  update_link(j, q_full, data.X_WL[static_cast<std::size_t>(j.parent_link)], data.X_PL[ku],
+              data.X_WL[ku]);
+}
+
+}  // namespace
+
 Iso3 end_effector_pose(const Model& model, const Group& group, ConfigView q_group, Data& data) {
   AGP_DEMAND(group.end_effector.link >= 0 && group.end_effector.link < model.num_links(),
              "group '" << group.name << "' has no end effector");
-  group_forward_kinematics(model, group, q_group, data);
+  // Only the tool's chain: on the 48-DoF humanoid 15 of its links (IK, the task comparison's
+  // local frames and the wrist path call this once per configuration).
+  group.to_full(model, q_group, data.q_full);
+  chain_forward_kinematics(model, group.end_effector.link, data.q_full.data(), data);
   return data.X_WL[static_cast<std::size_t>(group.end_effector.link)] * group.end_effector.X_LT;
 }
 

@@ -29,8 +29,10 @@ void group_forward_kinematics(const Model& model, const Group& group, ConfigView
 // Pose of joint k's motion X_J(q) (joint frame to child link frame).
 Iso3 joint_transform(const Joint& joint, ConfigView q_full);
 
-// Pose of the group's tool frame in the world for a group configuration (uses data as scratch:
-// afterwards data holds the forward kinematics of that configuration).
+// Pose of the group's tool frame in the world for a group configuration. Computes the poses of
+// the tool's link and its ancestors only: afterwards data holds those (what
+// end_effector_jacobian reads) and data.q_full the full configuration; other links' poses are
+// left as they were.
 Iso3 end_effector_pose(const Model& model, const Group& group, ConfigView q_group, Data& data);
 
 // Geometric Jacobian of the tool frame, expressed in the world frame, for the configuration
