@@ -401,13 +401,23 @@ def main():
     for n in names:
         if n not in BLOCKS:
             sys.exit(f"update_benchmarks: unknown block '{n}'; known: {' '.join(BLOCKS)}")
+    # docs/benchmarks.md is written once, at the end: while the blocks run the checkout stays
+    # as committed, so the git describe they record is not marked -dirty by this very file.
+    # Each body is kept in build/benchmarks/blocks/ as it is done (a long run keeps progress).
+    os.makedirs(os.path.join(OUT, "blocks"), exist_ok=True)
+    bodies = {}
     for n in names:
-        body = BLOCKS[n]()
-        with open(DOC) as f:
-            text = f.read()
-        with open(DOC, "w") as f:
-            f.write(replace_block(text, n, body))  # after each block: a long run keeps progress
-        print(f"update_benchmarks: block '{n}' written", file=sys.stderr)
+        bodies[n] = BLOCKS[n]()
+        with open(os.path.join(OUT, "blocks", n + ".md"), "w") as f:
+            f.write(bodies[n])
+        print(f"update_benchmarks: block '{n}' done", file=sys.stderr)
+    with open(DOC) as f:
+        text = f.read()
+    for n in names:
+        text = replace_block(text, n, bodies[n])
+    with open(DOC, "w") as f:
+        f.write(text)
+    print(f"update_benchmarks: {', '.join(names)} written to docs/benchmarks.md", file=sys.stderr)
 
 
 if __name__ == "__main__":
