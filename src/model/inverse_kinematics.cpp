@@ -60,8 +60,14 @@ IkResult solve_ik(const Model& model, const Group& group, const ConfigSpace& spa
   VecX q(group.nq), best(group.nq), trial(group.nq);
   Jacobian6X J(6, group.nv);
   Eigen::MatrixXd A(rows, group.nv);
-  Eigen::MatrixXd JJt(rows, rows);
-  VecX e(rows), dq(group.nv);
+  // The normal equations are at most 6 x 6: fixed-capacity types keep the LDLT and its solve
+  // off the heap (it allocated on every step).
+  using Mat6 = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 6, 6>;
+  using Vec6 = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 6, 1>;
+  Mat6 JJt(rows, rows);
+  Eigen::LDLT<Mat6> ldlt(rows);
+  Vec6 e(rows), y(rows);
+  VecX dq(group.nv);
   // Real joints as (tangent index, coordinate offset, lower, upper), for locking joints at a limit.
   struct Bounded {
     int v, offset;
@@ -131,7 +137,9 @@ IkResult solve_ik(const Model& model, const Group& group, const ConfigSpace& spa
         for (int pass = 0; pass <= static_cast<int>(bounded.size()); ++pass) {
           JJt.noalias() = A * A.transpose();
           JJt.diagonal().array() += lambda * lambda;
-          dq.noalias() = A.transpose() * JJt.ldlt().solve(e);
+          ldlt.compute(JJt);
+          y = ldlt.solve(e);
+          dq.noalias() = A.transpose() * y;
           bool locked = false;
           for (const Bounded& b : bounded) {
             const double x = q[b.offset];
