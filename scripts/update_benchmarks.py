@@ -250,6 +250,38 @@ def blocked_block():
 
 
 # Further task sequences of the thesis scenes: the planning block's figures are for seed 1.
+# Path quality against its price: agp bench --smooth (shortcutting, then Laplacian smoothing,
+# then shortcutting again) beside the default (shortcutting only), both planners in the same
+# runs, with OMPL RRTConnect's simplified paths (the planning block's runs) for reference.
+def smoothing_block():
+    plain, cmds = bench_dirs(THESIS, "rrtconnect,agp", tag="smooth_off")
+    smooth, c = bench_dirs(THESIS, "rrtconnect,agp", extra=["--smooth"], tag="smooth_on")
+    cmds += c
+    rows = ["| scene | planner | path (joint), default / --smooth | path (EE, m) | "
+            "checks per task | total s | OMPL RRTConnect path (joint / EE) |",
+            "|---|---|---:|---:|---:|---:|---:|"]
+    for s, a_dir, b_dir in zip(THESIS, plain, smooth):
+        a = {p["planner"]: p for p in json.load(open(os.path.join(a_dir, "summary.json")))["planners"]}
+        b = {p["planner"]: p for p in json.load(open(os.path.join(b_dir, "summary.json")))["planners"]}
+        peers = load_summary(s) or {}
+        o = peers.get("ompl-rrtconnect")
+        ref = (f"{o['mean_path_length_joint']:.2f} / {o['mean_path_length_ee_m']:.2f}"
+               if o else "-")
+        for name in ("rrtconnect", "agp"):
+            x, y = a[name], b[name]
+            rows.append(
+                f"| {s} | {name} | {x['mean_path_length_joint']:.2f} / "
+                f"{y['mean_path_length_joint']:.2f} | {x['mean_path_length_ee_m']:.2f} / "
+                f"{y['mean_path_length_ee_m']:.2f} | {x['mean_collision_checks']:.0f} / "
+                f"{y['mean_collision_checks']:.0f} | {x['total_time_s']:.3f} / "
+                f"{y['total_time_s']:.3f} | {ref} |")
+    note = (f"\n{TASKS} tasks, seed 1, 5 s limit; each cell: default / `--smooth`, means per task "
+            "(total time over the sequence). The OMPL column is read from the planning block's "
+            "runs (`build/benchmarks/<scene>`; '-' when they are absent).\n\n")
+    return stamp(cmds[:1] + ["... one per scene, then the same with --smooth:",
+                             cmds[len(THESIS)], "..."]) + note + "\n".join(rows) + "\n"
+
+
 SEEDS = [int(x) for x in os.environ.get("AGP_SEEDS", "2 3 4 5").split()]
 
 
@@ -384,6 +416,7 @@ BLOCKS = {
     "threshold": threshold_block,
     "blocked": blocked_block,
     "seeds": seeds_block,
+    "smoothing": smoothing_block,
     "targets": targets_block,  # last: reads the outputs of the others
 }
 

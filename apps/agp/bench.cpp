@@ -36,6 +36,7 @@ struct BenchOptions {
   double time_limit_s = 5.0;
   std::uint64_t max_iterations = 0;
   double range = 1.0;
+  bool smooth = false;
   std::string planners = "rrtconnect,agp";
   std::string out;
   std::string command;
@@ -132,6 +133,7 @@ int run_bench(const BenchOptions& o) {
     po.time_limit_s = o.time_limit_s;
     po.max_iterations = o.max_iterations;
     po.range = o.range;
+    po.smooth = o.smooth;
     po.agp_settings = o.agp_settings;
     po.db_path = (std::filesystem::path(o.out) / "agp_tasks.db").string();
     po.fresh_db = true;
@@ -218,6 +220,9 @@ void add_bench_command(CLI::App& app, Runner& run, const std::string& command_li
                   "Seconds per task (thesis: 5); 0: none, --max-iterations ends each task");
   sub->add_option("--max-iterations", o->max_iterations, "Iteration budget per task (0: none)");
   sub->add_option("--range", o->range, "Extension step in the configuration-space metric");
+  sub->add_flag("--smooth", o->smooth,
+                "rrtconnect, agp: smooth the paths after shortcutting (the OMPL peers always "
+                "run OMPL's PathSimplifier)");
   std::string help = "Comma-separated planners:";
   for (const auto& p : known_planners()) help += " " + p;
   sub->add_option("--planners", o->planners, help);

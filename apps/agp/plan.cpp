@@ -33,6 +33,7 @@ struct PlanOptions {
   double time_limit_s = 5.0;
   std::uint64_t max_iterations = 0;
   double range = 1.0;
+  bool smooth = false;
   std::string out;
 };
 
@@ -77,6 +78,7 @@ int run_plan(const PlanOptions& o) {
   po.time_limit_s = o.time_limit_s;
   po.max_iterations = o.max_iterations;
   po.range = o.range;
+  po.smooth = o.smooth;
   po.db_path = o.db;
   auto planner = make_planner(o.planner, scenario, checker, po);
   const std::uint64_t task_seed =
@@ -95,6 +97,10 @@ int run_plan(const PlanOptions& o) {
   j["seed"] = seed;
   j["task"] = o.task;
   j["planner_seed"] = task_seed;
+  j["settings"] = {{"time_limit_s", o.time_limit_s},
+                   {"max_iterations", o.max_iterations},
+                   {"range", o.range},
+                   {"smooth", o.smooth}};
   // The tool targets the IK solved for (world frame), for ee_target starts and goals.
   for (const auto& [key, target] :
        {std::pair{"start_target", &task.start_target}, std::pair{"goal_target", &task.goal_target}})
@@ -162,6 +168,9 @@ void add_plan_command(CLI::App& app, Runner& run) {
                   "Seconds; 0: none, --max-iterations ends the search");
   sub->add_option("--max-iterations", o->max_iterations, "Iteration budget (0: none)");
   sub->add_option("--range", o->range, "Extension step in the configuration-space metric");
+  sub->add_flag("--smooth", o->smooth,
+                "rrtconnect, agp: smooth the path after shortcutting (the OMPL peers always run "
+                "OMPL's PathSimplifier)");
   sub->add_option("--out", o->out, "Path file to write (default: standard output)");
   sub->callback([&run, o] { run = [o] { return run_plan(*o); }; });
 }

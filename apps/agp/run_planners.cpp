@@ -35,6 +35,7 @@ class RrtConnectPlanner final : public QueryPlanner {
     settings_.time_limit_s = options.time_limit_s;
     settings_.max_iterations = options.max_iterations;
     settings_.range = options.range;
+    settings_.simplification.smooth = options.smooth;
   }
   const std::string& name() const override { return name_; }
   QueryOutcome solve(const Task& task, std::uint64_t seed) override {
@@ -74,6 +75,7 @@ AgpSettings agp_settings_for(const Scenario& scenario, const PlannerOptions& o,
   settings.planning.planner.time_limit_s = o.time_limit_s;
   settings.planning.planner.max_iterations = o.max_iterations;
   settings.planning.planner.range = o.range;
+  settings.planning.planner.simplification.smooth = o.smooth;
   for (const std::string& kv : scenario.agp_settings) {
     try {
       apply_agp_setting(kv, settings, db_options);

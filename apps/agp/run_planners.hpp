@@ -38,6 +38,9 @@ struct PlannerOptions {
   double time_limit_s = 5.0;
   std::uint64_t max_iterations = 0;
   double range = 1.0;
+  // rrtconnect, agp: smooth the path after shortcutting (SimplifySettings::smooth); the OMPL
+  // peers always run OMPL's own PathSimplifier.
+  bool smooth = false;
   std::string db_path;           // agp: SQLite file ("" or ":memory:" for a transient database)
   bool fresh_db = false;         // agp: delete the file first (benchmarks start from empty)
   bool durable_db = true;        // agp: synchronous=FULL

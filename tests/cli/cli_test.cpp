@@ -189,6 +189,30 @@ TEST_F(CliTest, PlanWritesThePathAndRepeatsItBitForBit) {
   EXPECT_EQ(j.at("collision_checks"), k.at("collision_checks"));
 }
 
+// --smooth reaches the planner's post-processing and only it: the same search (raw path) and
+// a shorter result over three tasks, at the price of more checks; the output says so.
+TEST_F(CliTest, PlanSmoothChangesOnlyThePostProcessing) {
+  double plain_length = 0.0, smooth_length = 0.0;
+  for (const char* task : {"0", "1", "2"}) {
+    const auto plan =
+        with({"plan", "--scenario", kScene, "--task", task, "--planner", "rrtconnect"}, kBudget);
+    ASSERT_EQ(agp(with(plan, {"--out", (dir_ / "plain.json").string()})).exit_code, 0);
+    ASSERT_EQ(agp(with(plan, {"--smooth", "--out", (dir_ / "smooth.json").string()})).exit_code, 0);
+    const auto a = nlohmann::json::parse(read_file(dir_ / "plain.json"));
+    const auto b = nlohmann::json::parse(read_file(dir_ / "smooth.json"));
+    ASSERT_EQ(a.at("status"), "solved");
+    ASSERT_EQ(b.at("status"), "solved");
+    EXPECT_FALSE(a.at("settings").at("smooth").get<bool>());
+    EXPECT_TRUE(b.at("settings").at("smooth").get<bool>());
+    EXPECT_EQ(a.at("raw_path"), b.at("raw_path")) << task;
+    EXPECT_EQ(a.at("iterations"), b.at("iterations")) << task;
+    EXPECT_GT(b.at("collision_checks").get<long>(), a.at("collision_checks").get<long>()) << task;
+    plain_length += a.at("path_length_joint").get<double>();
+    smooth_length += b.at("path_length_joint").get<double>();
+  }
+  EXPECT_LT(smooth_length, 0.95 * plain_length);
+}
+
 TEST_F(CliTest, BenchWritesEveryFileAndRepeatsItsCounts) {
   const auto bench = with({"bench", "--scenario", kScene, "--tasks", "4", "--seed", "7",
                            "--planners", "rrtconnect,agp", "--quiet"},

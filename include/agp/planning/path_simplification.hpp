@@ -184,7 +184,8 @@ SimplifyOutcome simplify_path(const S& space, C& checker, const Path& raw,
     ids = raw_ids;
     if (settings.shortcut)
       internal::shortcut_path(p, settings.shortcut_attempts, rng, edge_valid, ids);
-    if (settings.smooth) {
+    // A straight edge is what relaxation converges to: nothing to smooth.
+    if (settings.smooth && p.size() > 2) {
       internal::smooth_path(space, p, settings, edge_valid,
                             [&](ConfigView q) { return checker.is_valid(q); });
       std::vector<std::size_t> moved;
