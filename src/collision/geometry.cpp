@@ -285,6 +285,14 @@ double primitive_distance(const Geometry& a, const Iso3& X_FA, const Geometry& b
 
 bool primitives_intersect(const Geometry& a, const Iso3& X_FA, const Geometry& b, const Iso3& X_FB,
                           double tolerance) {
+  // Bounding spheres first (each primitive's is centred on its origin): the distance is at least
+  // the gap between them, so a pair that far apart needs no GJK. Most pairs of a scene are (a
+  // static body's links against the obstacles, set_environment).
+  const Vec3 c_a = X_FA * a.X_LG.translation();
+  const Vec3 c_b = X_FB * b.X_LG.translation();
+  const double gap =
+      (c_a - c_b).norm() - primitive_bounding_radius(a) - primitive_bounding_radius(b);
+  if (gap > tolerance + 1e-9 * (1.0 + c_a.norm() + c_b.norm())) return false;
   return primitive_distance(a, X_FA, b, X_FB) <= tolerance;
 }
 

@@ -110,7 +110,7 @@ class CollisionChecker {
   ~CollisionChecker();
 
   // Replaces the obstacles: rebuilds the obstacle sets, not the held object's sphere cover
-  // (set_attached computes it once); 60-200 us for the humanoid with 3-14 obstacles
+  // (set_attached computes it once); 30-110 us for the humanoid with 3-14 obstacles
   // (docs/collision.md). Validates the obstacles and the allowed contacts' names.
   void set_environment(const Environment& environment);
   // Attaches (or with nullopt removes) a held object; its link and touch links are link indices.
