@@ -299,6 +299,65 @@ TEST(Kinematics, SubsetUpdateEqualsFullSweep) {
   }
 }
 
+// end_effector_pose sweeps the tool's chain only: its pose and the chain's link poses equal
+// the full sweep's bit for bit (same products in the same order), for the revolute and the
+// ball form of the humanoid and for the Panda; links off the chain are left untouched.
+TEST(Kinematics, ToolChainPoseEqualsFullSweep) {
+  struct Case {
+    Model m;
+    Group g;
+  };
+  std::vector<Case> cases;
+  {
+    Model m = load_urdf(kHuman);
+    Group g = make_humanoid_group(m, "right_arm");
+    cases.push_back({std::move(m), std::move(g)});
+  }
+  {
+    UrdfOptions o;
+    o.merge_ball_joints = true;
+    Model m = load_urdf(kHuman, o);
+    Group g = make_humanoid_group(m, "right_arm");
+    cases.push_back({std::move(m), std::move(g)});
+  }
+  {
+    Model m = load_urdf(kPanda);
+    Group g = make_chain_group(m, "arm", "panda_joint1", "panda_joint7");
+    set_end_effector(m, g, "panda_hand");
+    cases.push_back({std::move(m), std::move(g)});
+  }
+  Rng rng(8);
+  for (const Case& c : cases) {
+    const ConfigSpace cs(c.m, c.g);
+    Data full(c.m), chain(c.m);
+    const Iso3 marker(Eigen::Translation3d(7.0, 7.0, 7.0));
+    VecX q(c.g.nq);
+    int off_chain = 0;
+    for (int s = 0; s < 50; ++s) {
+      cs.sample_uniform(rng, span(q));
+      std::fill(chain.X_WL.begin(), chain.X_WL.end(), marker);
+      const Iso3 X = end_effector_pose(c.m, c.g, as_config(q), chain);
+      group_forward_kinematics(c.m, c.g, as_config(q), full);
+      const int ee = c.g.end_effector.link;
+      EXPECT_TRUE(X.matrix() ==
+                  (full.X_WL[static_cast<std::size_t>(ee)] * c.g.end_effector.X_LT).matrix());
+      std::vector<bool> on_chain(static_cast<std::size_t>(c.m.num_links()), false);
+      for (int k = ee; k >= 0; k = k == 0 ? -1 : c.m.parent_link(k))
+        on_chain[static_cast<std::size_t>(k)] = true;
+      for (int k = 0; k < c.m.num_links(); ++k) {
+        const auto ku = static_cast<std::size_t>(k);
+        if (on_chain[ku]) {
+          EXPECT_TRUE(chain.X_WL[ku].matrix() == full.X_WL[ku].matrix()) << c.m.link(k).name;
+        } else {
+          EXPECT_TRUE(chain.X_WL[ku].matrix() == marker.matrix()) << c.m.link(k).name;
+          off_chain += s == 0 ? 1 : 0;
+        }
+      }
+    }
+    EXPECT_GT(off_chain, 0) << c.m.name();  // the shortcut skips something on every model
+  }
+}
+
 void check_jacobian(const Model& m, const Group& g, std::uint64_t seed) {
   const ConfigSpace cs(m, g);
   Data d(m);
