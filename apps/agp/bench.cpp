@@ -74,6 +74,7 @@ int run_bench(const BenchOptions& o) {
   const auto names = split_names(o.planners);
   AGP_DEMAND(!names.empty(), "--planners is empty");
   for (const auto& name : names) check_time_limit_for(name, o.time_limit_s);
+  check_smooth_for(names, o.smooth);
   std::set<std::string> listed;
   for (const auto& name : names)
     AGP_DEMAND(listed.insert(name).second, "--planners lists '" << name << "' twice");

@@ -2,11 +2,13 @@
 // Each subcommand lives in its own file and registers itself on the top-level app.
 
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <functional>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "agp/core/error.hpp"
 
@@ -42,6 +44,17 @@ inline void check_planner_options(double time_limit_s, std::uint64_t max_iterati
 inline void check_time_limit_for(const std::string& planner, double time_limit_s) {
   AGP_DEMAND(planner.rfind("ompl-", 0) != 0 || (time_limit_s > 0.0 && std::isfinite(time_limit_s)),
              planner << " stops on time only: it needs --time-limit > 0, got " << time_limit_s);
+}
+
+// --smooth sets our planners' post-processing; the OMPL peers always run OMPL's PathSimplifier,
+// so a run whose planners are all OMPL's would ignore it: refused.
+inline void check_smooth_for(const std::vector<std::string>& planners, bool smooth) {
+  if (!smooth) return;
+  const bool ours = std::any_of(planners.begin(), planners.end(),
+                                [](const std::string& p) { return p.rfind("ompl-", 0) != 0; });
+  AGP_DEMAND(ours,
+             "--smooth applies to rrtconnect and agp; the OMPL planners always run OMPL's "
+             "PathSimplifier");
 }
 
 void add_check_command(CLI::App& app, Runner& run);   // check.cpp

@@ -63,6 +63,7 @@ nlohmann::json path_json(const Path& p) {
 int run_plan(const PlanOptions& o) {
   check_planner_options(o.time_limit_s, o.max_iterations, o.range);
   check_time_limit_for(o.planner, o.time_limit_s);
+  check_smooth_for({o.planner}, o.smooth);
   const Scenario scenario = load_scenario(o.scenario);
   const std::uint64_t seed = o.seed_given ? o.seed : scenario.default_seed;
   AGP_DEMAND(o.task >= 0, "--task must be >= 0, got " << o.task);

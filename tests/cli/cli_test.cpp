@@ -133,6 +133,12 @@ TEST_F(CliTest, BadNamesListWhatIsKnown) {
                  "'abc' is not a number");
   expect_refused({"plan", "--scenario", (dir_ / "missing.yaml").string()}, "File does not exist",
                  0);
+  // --smooth would be ignored by OMPL's planners alone (with one of ours it applies to ours).
+  expect_refused({"plan", "--scenario", kScene, "--planner", "ompl-rrtconnect", "--smooth"},
+                 "--smooth applies to rrtconnect and agp");
+  expect_refused({"bench", "--scenario", kScene, "--out", "o", "--planners",
+                  "ompl-rrtconnect,ompl-lightning", "--smooth"},
+                 "--smooth applies to rrtconnect and agp");
 }
 
 TEST_F(CliTest, ConfigurationsAreCheckedBeforeAnyPlanning) {
