@@ -250,35 +250,47 @@ def blocked_block():
 
 
 # Further task sequences of the thesis scenes: the planning block's figures are for seed 1.
-# Path quality against its price: agp bench --smooth (shortcutting, then Laplacian smoothing,
-# then shortcutting again) beside the default (shortcutting only), both planners in the same
-# runs, with OMPL RRTConnect's simplified paths (the planning block's runs) for reference.
+# Path quality against its price: the default post-processing (vertex shortcutting), partial
+# shortcuts, Laplacian smoothing and both, both planners in the same runs, with OMPL
+# RRTConnect's simplified paths (the planning block's runs) for reference.
+POST = [("shortcuts (default)", "smooth_off", []),
+        ("--partial-shortcuts 100", "partial", ["--partial-shortcuts", "100"]),
+        ("--smooth", "smooth_on", ["--smooth"]),
+        ("--smooth --partial-shortcuts 100", "smooth_partial",
+         ["--smooth", "--partial-shortcuts", "100"])]
+
+
 def smoothing_block():
-    plain, cmds = bench_dirs(THESIS, "rrtconnect,agp", tag="smooth_off")
-    smooth, c = bench_dirs(THESIS, "rrtconnect,agp", extra=["--smooth"], tag="smooth_on")
-    cmds += c
-    rows = ["| scene | planner | path (joint), default / --smooth | path (EE, m) | "
-            "checks per task | total s | OMPL RRTConnect path (joint / EE) |",
-            "|---|---|---:|---:|---:|---:|---:|"]
-    for s, a_dir, b_dir in zip(THESIS, plain, smooth):
-        a = {p["planner"]: p for p in json.load(open(os.path.join(a_dir, "summary.json")))["planners"]}
-        b = {p["planner"]: p for p in json.load(open(os.path.join(b_dir, "summary.json")))["planners"]}
+    runs, cmds = [], []
+    for label, tag, extra in POST:
+        dirs, c = bench_dirs(THESIS, "rrtconnect,agp", extra=extra, tag=tag)
+        runs.append(dirs)
+        cmds += c
+    rows = ["| scene | planner | post-processing | path (joint) | x OMPL | path (EE, m) | "
+            "checks per task | total s |",
+            "|---|---|---|---:|---:|---:|---:|---:|"]
+    for i, s in enumerate(THESIS):
         peers = load_summary(s) or {}
         o = peers.get("ompl-rrtconnect")
-        ref = (f"{o['mean_path_length_joint']:.2f} / {o['mean_path_length_ee_m']:.2f}"
-               if o else "-")
+        ref = o["mean_path_length_joint"] if o else None
+        if o:
+            rows.append(f"| {s} | ompl-rrtconnect | OMPL PathSimplifier | "
+                        f"{o['mean_path_length_joint']:.2f} | 1.00 | "
+                        f"{o['mean_path_length_ee_m']:.2f} | {o['mean_collision_checks']:.0f} | "
+                        f"{o['total_time_s']:.3f} |")
         for name in ("rrtconnect", "agp"):
-            x, y = a[name], b[name]
-            rows.append(
-                f"| {s} | {name} | {x['mean_path_length_joint']:.2f} / "
-                f"{y['mean_path_length_joint']:.2f} | {x['mean_path_length_ee_m']:.2f} / "
-                f"{y['mean_path_length_ee_m']:.2f} | {x['mean_collision_checks']:.0f} / "
-                f"{y['mean_collision_checks']:.0f} | {x['total_time_s']:.3f} / "
-                f"{y['total_time_s']:.3f} | {ref} |")
-    note = (f"\n{TASKS} tasks, seed 1, 5 s limit; each cell: default / `--smooth`, means per task "
-            "(total time over the sequence). The OMPL column is read from the planning block's "
-            "runs (`build/benchmarks/<scene>`; '-' when they are absent).\n\n")
-    return stamp(cmds[:1] + ["... one per scene, then the same with --smooth:",
+            for (label, _, _), dirs in zip(POST, runs):
+                with open(os.path.join(dirs[i], "summary.json")) as f:
+                    x = {p["planner"]: p for p in json.load(f)["planners"]}[name]
+                ratio = f"{x['mean_path_length_joint'] / ref:.2f}" if ref else "-"
+                rows.append(f"| {s} | {name} | {label} | {x['mean_path_length_joint']:.2f} | "
+                            f"{ratio} | {x['mean_path_length_ee_m']:.2f} | "
+                            f"{x['mean_collision_checks']:.0f} | {x['total_time_s']:.3f} |")
+    note = (f"\n{TASKS} tasks, seed 1, 5 s limit; means per task, total time over the sequence; "
+            "the same raw paths in every row of a planner. `x OMPL`: joint-space path length "
+            "over OMPL RRTConnect's, whose row (search and PathSimplifier) is read from the "
+            "planning block's runs (`build/benchmarks/<scene>`; absent when they are).\n\n")
+    return stamp(cmds[:1] + ["... one per scene, then the same with each option:",
                              cmds[len(THESIS)], "..."]) + note + "\n".join(rows) + "\n"
 
 

@@ -37,6 +37,7 @@ struct BenchOptions {
   std::uint64_t max_iterations = 0;
   double range = 1.0;
   bool smooth = false;
+  std::uint64_t partial_shortcuts = 0;
   std::string planners = "rrtconnect,agp";
   std::string out;
   std::string command;
@@ -74,7 +75,7 @@ int run_bench(const BenchOptions& o) {
   const auto names = split_names(o.planners);
   AGP_DEMAND(!names.empty(), "--planners is empty");
   for (const auto& name : names) check_time_limit_for(name, o.time_limit_s);
-  check_smooth_for(names, o.smooth);
+  check_post_processing_for(names, o.smooth, o.partial_shortcuts);
   std::set<std::string> listed;
   for (const auto& name : names)
     AGP_DEMAND(listed.insert(name).second, "--planners lists '" << name << "' twice");
@@ -135,6 +136,7 @@ int run_bench(const BenchOptions& o) {
     po.max_iterations = o.max_iterations;
     po.range = o.range;
     po.smooth = o.smooth;
+    po.partial_shortcuts = o.partial_shortcuts;
     po.agp_settings = o.agp_settings;
     po.db_path = (std::filesystem::path(o.out) / "agp_tasks.db").string();
     po.fresh_db = true;
@@ -224,6 +226,10 @@ void add_bench_command(CLI::App& app, Runner& run, const std::string& command_li
   sub->add_flag("--smooth", o->smooth,
                 "rrtconnect, agp: smooth the paths after shortcutting (the OMPL peers always "
                 "run OMPL's PathSimplifier)");
+  sub->add_option("--partial-shortcuts", o->partial_shortcuts,
+                  "rrtconnect, agp: partial shortcuts tried after the vertex shortcutting "
+                  "(default 0; 100 gives paths about as short as OMPL's PathSimplifier)")
+      ->check(unsigned_whole());
   std::string help = "Comma-separated planners:";
   for (const auto& p : known_planners()) help += " " + p;
   sub->add_option("--planners", o->planners, help);

@@ -46,15 +46,16 @@ inline void check_time_limit_for(const std::string& planner, double time_limit_s
              planner << " stops on time only: it needs --time-limit > 0, got " << time_limit_s);
 }
 
-// --smooth sets our planners' post-processing; the OMPL peers always run OMPL's PathSimplifier,
-// so a run whose planners are all OMPL's would ignore it: refused.
-inline void check_smooth_for(const std::vector<std::string>& planners, bool smooth) {
-  if (!smooth) return;
+// --smooth and --partial-shortcuts set our planners' post-processing; the OMPL peers always run
+// OMPL's PathSimplifier, so a run whose planners are all OMPL's would ignore them: refused.
+inline void check_post_processing_for(const std::vector<std::string>& planners, bool smooth,
+                                      std::uint64_t partial_shortcuts) {
+  if (!smooth && partial_shortcuts == 0) return;
   const bool ours = std::any_of(planners.begin(), planners.end(),
                                 [](const std::string& p) { return p.rfind("ompl-", 0) != 0; });
-  AGP_DEMAND(ours,
-             "--smooth applies to rrtconnect and agp; the OMPL planners always run OMPL's "
-             "PathSimplifier");
+  AGP_DEMAND(ours, (smooth ? "--smooth" : "--partial-shortcuts")
+                       << " applies to rrtconnect and agp; the OMPL planners always run OMPL's "
+                          "PathSimplifier");
 }
 
 void add_check_command(CLI::App& app, Runner& run);   // check.cpp

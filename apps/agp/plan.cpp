@@ -34,6 +34,7 @@ struct PlanOptions {
   std::uint64_t max_iterations = 0;
   double range = 1.0;
   bool smooth = false;
+  std::uint64_t partial_shortcuts = 0;
   std::string out;
 };
 
@@ -63,7 +64,7 @@ nlohmann::json path_json(const Path& p) {
 int run_plan(const PlanOptions& o) {
   check_planner_options(o.time_limit_s, o.max_iterations, o.range);
   check_time_limit_for(o.planner, o.time_limit_s);
-  check_smooth_for({o.planner}, o.smooth);
+  check_post_processing_for({o.planner}, o.smooth, o.partial_shortcuts);
   const Scenario scenario = load_scenario(o.scenario);
   const std::uint64_t seed = o.seed_given ? o.seed : scenario.default_seed;
   AGP_DEMAND(o.task >= 0, "--task must be >= 0, got " << o.task);
@@ -80,6 +81,7 @@ int run_plan(const PlanOptions& o) {
   po.max_iterations = o.max_iterations;
   po.range = o.range;
   po.smooth = o.smooth;
+  po.partial_shortcuts = o.partial_shortcuts;
   po.db_path = o.db;
   auto planner = make_planner(o.planner, scenario, checker, po);
   const std::uint64_t task_seed =
@@ -101,7 +103,8 @@ int run_plan(const PlanOptions& o) {
   j["settings"] = {{"time_limit_s", o.time_limit_s},
                    {"max_iterations", o.max_iterations},
                    {"range", o.range},
-                   {"smooth", o.smooth}};
+                   {"smooth", o.smooth},
+                   {"partial_shortcuts", o.partial_shortcuts}};
   // The tool targets the IK solved for (world frame), for ee_target starts and goals.
   for (const auto& [key, target] :
        {std::pair{"start_target", &task.start_target}, std::pair{"goal_target", &task.goal_target}})
@@ -172,6 +175,10 @@ void add_plan_command(CLI::App& app, Runner& run) {
   sub->add_flag("--smooth", o->smooth,
                 "rrtconnect, agp: smooth the path after shortcutting (the OMPL peers always run "
                 "OMPL's PathSimplifier)");
+  sub->add_option("--partial-shortcuts", o->partial_shortcuts,
+                  "rrtconnect, agp: partial shortcuts tried after the vertex shortcutting "
+                  "(default 0; 100 gives paths about as short as OMPL's PathSimplifier)")
+      ->check(unsigned_whole());
   sub->add_option("--out", o->out, "Path file to write (default: standard output)");
   sub->callback([&run, o] { run = [o] { return run_plan(*o); }; });
 }

@@ -36,6 +36,7 @@ class RrtConnectPlanner final : public QueryPlanner {
     settings_.max_iterations = options.max_iterations;
     settings_.range = options.range;
     settings_.simplification.smooth = options.smooth;
+    settings_.simplification.partial_shortcut_attempts = options.partial_shortcuts;
   }
   const std::string& name() const override { return name_; }
   QueryOutcome solve(const Task& task, std::uint64_t seed) override {
@@ -76,6 +77,7 @@ AgpSettings agp_settings_for(const Scenario& scenario, const PlannerOptions& o,
   settings.planning.planner.max_iterations = o.max_iterations;
   settings.planning.planner.range = o.range;
   settings.planning.planner.simplification.smooth = o.smooth;
+  settings.planning.planner.simplification.partial_shortcut_attempts = o.partial_shortcuts;
   for (const std::string& kv : scenario.agp_settings) {
     try {
       apply_agp_setting(kv, settings, db_options);

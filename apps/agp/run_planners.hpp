@@ -41,6 +41,9 @@ struct PlannerOptions {
   // rrtconnect, agp: smooth the path after shortcutting (SimplifySettings::smooth); the OMPL
   // peers always run OMPL's own PathSimplifier.
   bool smooth = false;
+  // rrtconnect, agp: partial shortcuts after the vertex shortcutting
+  // (SimplifySettings::partial_shortcut_attempts; 0: none).
+  std::uint64_t partial_shortcuts = 0;
   std::string db_path;           // agp: SQLite file ("" or ":memory:" for a transient database)
   bool fresh_db = false;         // agp: delete the file first (benchmarks start from empty)
   bool durable_db = true;        // agp: synchronous=FULL

@@ -139,6 +139,11 @@ TEST_F(CliTest, BadNamesListWhatIsKnown) {
   expect_refused({"bench", "--scenario", kScene, "--out", "o", "--planners",
                   "ompl-rrtconnect,ompl-lightning", "--smooth"},
                  "--smooth applies to rrtconnect and agp");
+  expect_refused(
+      {"plan", "--scenario", kScene, "--planner", "ompl-rrtconnect", "--partial-shortcuts", "100"},
+      "--partial-shortcuts applies to rrtconnect and agp");
+  expect_refused({"plan", "--scenario", kScene, "--partial-shortcuts", "-1"},
+                 "must be a whole number >= 0", 0);
 }
 
 TEST_F(CliTest, ConfigurationsAreCheckedBeforeAnyPlanning) {
@@ -195,28 +200,39 @@ TEST_F(CliTest, PlanWritesThePathAndRepeatsItBitForBit) {
   EXPECT_EQ(j.at("collision_checks"), k.at("collision_checks"));
 }
 
-// --smooth reaches the planner's post-processing and only it: the same search (raw path) and
-// a shorter result over three tasks, at the price of more checks; the output says so.
+// --smooth and --partial-shortcuts reach the planner's post-processing and only it: the same
+// search (raw path) and a shorter result over three tasks, at the price of more checks; the
+// output says so.
 TEST_F(CliTest, PlanSmoothChangesOnlyThePostProcessing) {
-  double plain_length = 0.0, smooth_length = 0.0;
-  for (const char* task : {"0", "1", "2"}) {
-    const auto plan =
-        with({"plan", "--scenario", kScene, "--task", task, "--planner", "rrtconnect"}, kBudget);
-    ASSERT_EQ(agp(with(plan, {"--out", (dir_ / "plain.json").string()})).exit_code, 0);
-    ASSERT_EQ(agp(with(plan, {"--smooth", "--out", (dir_ / "smooth.json").string()})).exit_code, 0);
-    const auto a = nlohmann::json::parse(read_file(dir_ / "plain.json"));
-    const auto b = nlohmann::json::parse(read_file(dir_ / "smooth.json"));
-    ASSERT_EQ(a.at("status"), "solved");
-    ASSERT_EQ(b.at("status"), "solved");
-    EXPECT_FALSE(a.at("settings").at("smooth").get<bool>());
-    EXPECT_TRUE(b.at("settings").at("smooth").get<bool>());
-    EXPECT_EQ(a.at("raw_path"), b.at("raw_path")) << task;
-    EXPECT_EQ(a.at("iterations"), b.at("iterations")) << task;
-    EXPECT_GT(b.at("collision_checks").get<long>(), a.at("collision_checks").get<long>()) << task;
-    plain_length += a.at("path_length_joint").get<double>();
-    smooth_length += b.at("path_length_joint").get<double>();
+  for (const std::vector<std::string>& option :
+       {std::vector<std::string>{"--smooth"},
+        std::vector<std::string>{"--partial-shortcuts", "100"}}) {
+    double plain_length = 0.0, smooth_length = 0.0;
+    for (const char* task : {"0", "1", "2"}) {
+      const auto plan =
+          with({"plan", "--scenario", kScene, "--task", task, "--planner", "rrtconnect"}, kBudget);
+      ASSERT_EQ(agp(with(plan, {"--out", (dir_ / "plain.json").string()})).exit_code, 0);
+      ASSERT_EQ(agp(with(with(plan, option), {"--out", (dir_ / "smooth.json").string()})).exit_code,
+                0);
+      const auto a = nlohmann::json::parse(read_file(dir_ / "plain.json"));
+      const auto b = nlohmann::json::parse(read_file(dir_ / "smooth.json"));
+      ASSERT_EQ(a.at("status"), "solved");
+      ASSERT_EQ(b.at("status"), "solved");
+      EXPECT_FALSE(a.at("settings").at("smooth").get<bool>());
+      EXPECT_EQ(a.at("settings").at("partial_shortcuts").get<int>(), 0);
+      if (option[0] == "--smooth") {
+        EXPECT_TRUE(b.at("settings").at("smooth").get<bool>());
+      } else {
+        EXPECT_EQ(b.at("settings").at("partial_shortcuts").get<int>(), 100);
+      }
+      EXPECT_EQ(a.at("raw_path"), b.at("raw_path")) << task;
+      EXPECT_EQ(a.at("iterations"), b.at("iterations")) << task;
+      EXPECT_GT(b.at("collision_checks").get<long>(), a.at("collision_checks").get<long>()) << task;
+      plain_length += a.at("path_length_joint").get<double>();
+      smooth_length += b.at("path_length_joint").get<double>();
+    }
+    EXPECT_LT(smooth_length, 0.95 * plain_length) << option[0];
   }
-  EXPECT_LT(smooth_length, 0.95 * plain_length);
 }
 
 TEST_F(CliTest, BenchWritesEveryFileAndRepeatsItsCounts) {

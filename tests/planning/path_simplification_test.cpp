@@ -146,6 +146,72 @@ TEST(PathSimplification, SmoothingKeepsValidity) {
   }
 }
 
+// Partial shortcuts run after the vertex shortcutting with the same draws before them: they
+// only shorten its result, never below the way over the wall's corner, and the result clears
+// the wall but for what the fine resolution allows. With the raw path known fine-valid, the pieces
+// of raw edges a cut leaves are not checked again (fewer checks, the same path: the wall is thick,
+// so no check of a piece could fail).
+TEST(PathSimplification, PartialShortcutsShortenWhatVertexShortcutsLeave) {
+  const BoxSpace space(2, 0.0, 1.0);
+  Rng rng(8);
+  SimplifySettings vertex, partial;
+  partial.partial_shortcut_attempts = 100;
+  int shorter = 0;
+  std::uint64_t saved = 0;
+  for (int trial = 0; trial < 20; ++trial) {
+    const Path raw = zigzag_over_wall(30, rng);
+    BoxChecker c0(2, wall(), 0.01), c1(2, wall(), 0.01), c2(2, wall(), 0.01);
+    const SimplifyOutcome a = simplify_path(space, c0, raw, vertex, 0.0025, 90 + trial, true);
+    const SimplifyOutcome b = simplify_path(space, c1, raw, partial, 0.0025, 90 + trial, true);
+    const SimplifyOutcome c = simplify_path(space, c2, raw, partial, 0.0025, 90 + trial, false);
+    ASSERT_TRUE(a.valid && b.valid && c.valid) << trial;
+    EXPECT_TRUE(b.path == c.path) << trial;
+    EXPECT_TRUE(std::equal(raw.front().begin(), raw.front().end(), b.path.front().begin()));
+    EXPECT_TRUE(std::equal(raw.back().begin(), raw.back().end(), b.path.back().begin()));
+    const double la = path_length(space, a.path), lb = path_length(space, b.path);
+    EXPECT_LE(lb, la + 1e-12) << trial;
+    shorter += lb < la - 1e-6;
+    const double best = std::hypot(0.4, 0.5) + std::hypot(0.4, 0.5);
+    EXPECT_GE(lb, best - 1e-9) << trial;
+    // Cuts hug the wall's corner: the fine guarantee is states spaced <= 0.0025, so an edge
+    // may clip the corner by half that between two of them.
+    EXPECT_FALSE(test::path_hits_boxes(b.path, wall(), 0.0025 / 2.0)) << trial;
+    const std::uint64_t known = c1.counters().config_checks + c1.counters().motion_configs;
+    const std::uint64_t unknown = c2.counters().config_checks + c2.counters().motion_configs;
+    EXPECT_LE(known, unknown) << trial;
+    saved += unknown - known;
+  }
+  EXPECT_GT(shorter, 15);
+  EXPECT_GT(saved, 0u);
+  SimplifySettings bad;
+  bad.partial_shortcut_attempts = 1;
+  bad.partial_shortcut_range = 0.0;
+  EXPECT_NE(bad.problem().find("partial_shortcut_range"), std::string::npos);
+}
+
+// The pieces of raw edges that partial shortcuts keep unchecked still lie within half the fine
+// resolution of a checked state: behind a coarse checker that steps over thin walls, the result
+// clears the walls shrunk by that much, whether the raw path was validated by the caller or not.
+TEST(PathSimplification, PartialShortcutsKeepTheFineGuarantee) {
+  const BoxSpace space(2, 0.0, 1.0);
+  const std::vector<test::Box> thin{test::Box{{0.49, 0.0}, {0.51, 0.6}}};
+  Rng rng(6);
+  SimplifySettings s;
+  s.partial_shortcut_attempts = 200;
+  s.partial_shortcut_range = 1.0;
+  for (int trial = 0; trial < 10; ++trial) {
+    const Path raw = zigzag_over_wall(30, rng);
+    ASSERT_FALSE(test::path_hits_boxes(raw, thin, 0.0));
+    for (const bool raw_valid : {true, false}) {
+      BoxChecker checker(2, thin, 0.05);
+      ASSERT_TRUE(is_path_valid(space, checker, raw, 0.0125));
+      const SimplifyOutcome out = simplify_path(space, checker, raw, s, 0.0125, trial, raw_valid);
+      ASSERT_TRUE(out.valid);
+      EXPECT_FALSE(test::path_hits_boxes(out.path, thin, 0.0125 / 2.0)) << trial << raw_valid;
+    }
+  }
+}
+
 // A coarse checker (resolution 0.05) steps over a wall 0.02 thick: shortcuts it accepts cross
 // the wall, the fine re-validation (0.0125) catches them, and the redo with fine-checked edges
 // returns a path that an exact oracle finds clear of the wall shrunk by 0.0125 / 2.
