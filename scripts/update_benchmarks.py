@@ -14,6 +14,7 @@ Blocks: collision kinematics mocap taskdb nn planning threshold blocked sensitiv
 Run from a release build (`bash scripts/build.sh release`); the tools are taken from build/bin.
 """
 
+import csv
 import datetime
 import json
 import os
@@ -142,7 +143,41 @@ def planning_block():
             "`insert_time_s`), share of its total: " + ", ".join(experience) + ".\n")
     return (stamp(cmds + ["build/bin/agp report [--thesis] <the folders above>"]) + note +
             "\n#### Table 2.1, thesis beside ours\n\n" + strip(thesis) +
-            "\n#### Every planner\n\n" + strip(full))
+            "\n#### Every planner\n\n" + strip(full) + checks_split(dirs[:4]))
+
+
+def checks_split(dirs):
+    """Where our planners' collision checks go (tasks.csv of the runs above), and what that
+    leaves of the 0.5 target: the shared part (fine re-validation and post-processing) alone,
+    AGP's over RRT-Connect's total, is the ratio AGP would reach with a search of no checks."""
+    rows = ["| scene | planner | checks/task | search proper | fine re-validation | "
+            "post-processing | re-validation + post-processing | AGP's of them / RRT-Connect total |",
+            "|---|---|---:|---:|---:|---:|---:|---:|"]
+    for d in dirs:
+        with open(os.path.join(d, "tasks.csv")) as f:
+            tasks = list(csv.DictReader(f))
+        means = {}
+        for name in ("rrtconnect", "agp"):
+            mine = [t for t in tasks if t["planner"] == name]
+            n = max(len(mine), 1)
+            total = sum(int(t["collision_checks"]) for t in mine) / n
+            search = sum(int(t["search_collision_checks"]) for t in mine) / n
+            valid = sum(int(t["validation_collision_checks"]) for t in mine) / n
+            means[name] = (total, search - valid, valid, total - search)
+        for name in ("rrtconnect", "agp"):
+            total, proper, valid, post = means[name]
+            bound = (f"{(means['agp'][2] + means['agp'][3]) / means['rrtconnect'][0]:.2f}"
+                     if name == "agp" and means["rrtconnect"][0] > 0 else "")
+            rows.append(f"| {os.path.basename(d)} | {name} | {total:.0f} | {proper:.0f} | "
+                        f"{valid:.0f} | {post:.0f} | {(valid + post) / max(total, 1):.0%} | "
+                        f"{bound} |")
+    return ("\n#### Where the checks go\n\nMeans per task from the runs' tasks.csv: the tree "
+            "search proper (`search_collision_checks` - `validation_collision_checks`), the fine "
+            "re-validation of its candidate paths (`validation_collision_checks`) and the "
+            "post-processing with the re-validation of the edges it made (`collision_checks` - "
+            "`search_collision_checks`). The last column is the AGP / RRT-Connect checks ratio "
+            "that AGP would reach with a search of no checks at all.\n\n" + "\n".join(rows) +
+            "\n")
 
 
 # The main settings the thesis leaves open (docs/agp.md), each varied alone around the default.

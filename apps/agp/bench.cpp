@@ -163,6 +163,7 @@ int run_bench(const BenchOptions& o) {
       r.time_s = q.time_s;
       r.collision_checks = q.collision_checks;
       r.search_collision_checks = q.search_collision_checks;
+      r.validation_collision_checks = q.validation_collision_checks;
       r.nodes = q.nodes;
       r.iterations = q.iterations;
       r.path_length_joint = q.path_length_joint;

@@ -121,6 +121,7 @@ int run_plan(const PlanOptions& o) {
   j["time_s"] = q.time_s;
   j["collision_checks"] = q.collision_checks;
   j["search_collision_checks"] = q.search_collision_checks;
+  j["validation_collision_checks"] = q.validation_collision_checks;
   j["nodes"] = q.nodes;
   j["iterations"] = q.iterations;
   j["path_length_joint"] = q.path_length_joint;

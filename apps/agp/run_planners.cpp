@@ -50,6 +50,7 @@ class RrtConnectPlanner final : public QueryPlanner {
     out.message = r.message;
     out.collision_checks = r.stats.collision_checks;
     out.search_collision_checks = r.stats.search_collision_checks;
+    out.validation_collision_checks = r.stats.validation_collision_checks;
     out.nodes = r.stats.nodes;
     out.iterations = r.stats.iterations;
     out.path_length_joint = r.length;
@@ -128,6 +129,7 @@ class AgpQueryPlanner final : public QueryPlanner {
     if (!r.db_error.empty()) out.message += (out.message.empty() ? "" : "; ") + r.db_error;
     out.collision_checks = r.collision_checks();  // attractor extraction's included
     out.search_collision_checks = r.plan.stats.search_collision_checks;
+    out.validation_collision_checks = r.plan.stats.validation_collision_checks;
     out.nodes = r.plan.stats.nodes;
     out.iterations = r.plan.stats.iterations;
     out.path_length_joint = r.plan.length;

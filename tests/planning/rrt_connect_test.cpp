@@ -63,6 +63,23 @@ TEST(RrtConnect, SolvesTheNarrowPassage2DAnd7D) {
               w.checker.counters().config_checks + w.checker.counters().motion_configs);
     EXPECT_LE(r.stats.search_collision_checks, r.stats.collision_checks);
     EXPECT_GE(r.stats.time_s, r.stats.search_time_s);
+    // The validation share, against the raw path re-validated apart with a fresh checker:
+    // equal when no candidate was rejected before it, more otherwise.
+    Passage fresh(nq, 0.01, nq == 2 ? 1 : 2);
+    std::vector<double> scratch(static_cast<std::size_t>(nq));
+    const double fine = PathValidationSettings{}.fine_resolution(fresh.checker);
+    ASSERT_EQ(first_invalid_edge(fresh.space, fresh.checker, r.raw_path, fine, ConfigSpan(scratch),
+                                 CheckEveryEdge{}, PathHistory::kCheckerAccepted),
+              r.raw_path.size());
+    const std::uint64_t apart =
+        fresh.checker.counters().config_checks + fresh.checker.counters().motion_configs;
+    EXPECT_GT(apart, 0u);
+    if (r.stats.fine_validation_failures == 0) {
+      EXPECT_EQ(r.stats.validation_collision_checks, apart);
+    } else {
+      EXPECT_GT(r.stats.validation_collision_checks, apart);
+    }
+    EXPECT_LT(r.stats.validation_collision_checks, r.stats.search_collision_checks);
   }
 }
 

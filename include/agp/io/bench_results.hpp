@@ -35,6 +35,8 @@ struct BenchRecord {
   // Of them, the tree search's (the rest: post-processing and the fine re-validation); 0 for
   // the OMPL planners, which do not report the split.
   std::uint64_t search_collision_checks = 0;
+  // Of the search's, the fine re-validation of candidate paths (0 for the OMPL planners).
+  std::uint64_t validation_collision_checks = 0;
   std::uint64_t nodes = 0;  // tree vertices (both trees)
   std::uint64_t iterations = 0;
   double path_length_joint = 0.0;  // simplified path, in the configuration-space metric

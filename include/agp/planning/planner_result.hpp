@@ -18,7 +18,11 @@ struct PlannerStats {
   std::uint64_t nodes_goal = 0;        // of the tree rooted at the goal
   std::uint64_t collision_checks = 0;  // configurations checked over the whole query (checker
                                        // counters' delta: search + simplification + validation)
-  std::uint64_t search_collision_checks = 0;   // part of the above spent by the search
+  std::uint64_t search_collision_checks = 0;  // part of the above spent by the search
+  // Part of the search's spent re-validating candidate paths at the fine resolution (the rest
+  // of the above minus this is the tree search proper; collision_checks minus the search's is
+  // post-processing).
+  std::uint64_t validation_collision_checks = 0;
   std::uint64_t pruned_nodes = 0;              // nodes dropped after failing fine re-validation
   std::uint64_t fine_validation_failures = 0;  // candidate paths rejected by it
   // Guided planning (Algorithm 2) only.

@@ -210,9 +210,11 @@ bool validate_candidate(const S& space, C& checker, PlannerWorkspace<NN>& ws, No
                         NodeIndex b, bool b_duplicates_a, double fine_resolution,
                         PlannerStats& stats) {
   // Tree nodes passed is_valid, tree edges and the bridge is_motion_valid.
+  const std::uint64_t checks0 = collision_checks(checker);
   const std::size_t i =
       first_invalid_edge(space, checker, ws.path, fine_resolution, ConfigSpan(ws.q_scratch),
                          CheckEveryEdge{}, PathHistory::kCheckerAccepted);
+  stats.validation_collision_checks += collision_checks(checker) - checks0;
   if (i == ws.path.size()) return true;
   ++stats.fine_validation_failures;
   const auto la = ws.labels[i];
