@@ -67,6 +67,10 @@ agp_set_warnings(agp)
 # The nearest-neighbour block scan must perform the scalar metric's IEEE operations exactly
 # (no FMA contraction under its AVX-512 target): same tree, same path on every CPU.
 set_source_files_properties(src/planning/nearest_scan.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
+# The task index's leaf scan: the same IEEE operations on the baseline and AVX2 builds, and
+# square roots that vectorise (no errno to set: their arguments are sums of squares).
+set_source_files_properties(src/experience/task_leaf_scan.cpp PROPERTIES COMPILE_OPTIONS
+  "-ffp-contract=off;-fno-math-errno")
 if(AGP_NATIVE)
   target_compile_options(agp PRIVATE -march=native)
 endif()

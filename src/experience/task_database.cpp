@@ -30,7 +30,7 @@ namespace {
 // Relative and absolute slack on the lower bounds so that rounding (the embedding is computed
 // differently from the exact metric, and acos near 1 loses about 1e-8 rad) can never prune a
 // task the linear scan would pick.
-constexpr double kBoundRelativeSlack = 1e-9;
+using task_index_detail::kBoundRelativeSlack;  // 1e-9
 constexpr double kBoundAbsoluteSlack = 1e-6;
 
 // Four floats (GCC/Clang vector extensions, as src/collision/simd.hpp; SSE2 on the x86-64
@@ -559,56 +559,45 @@ void TaskIndex::scan(const Slots& slots, std::size_t slot, const Query& q, Neare
 }
 
 // The tasks of one leaf: the configuration bound for all of them in float, coordinate by
-// coordinate (the loops over tasks vectorise), then scan() for those it does not prune.
+// coordinate (the loops over tasks vectorise; task_leaf_scan.cpp), then scan() for those it
+// does not prune. The kernel prunes against the bound at the start of a chunk; a task it keeps
+// is tested again against the current one (which only decreases).
 void TaskIndex::scan_leaf(std::uint32_t begin, std::uint32_t end, double obstacle_bound,
                           const Query& q, Nearest& best) const {
-  constexpr std::uint32_t kChunk = 64;
+  using task_index_detail::kMaxLeafChunk;
   const std::size_t n = end - begin;  // the leaf's block (see rebuild())
   const float* block = point_f_.data() + static_cast<std::size_t>(begin) * 2 * m_;
-  const auto plain = static_cast<std::size_t>(plain_), balls = static_cast<std::size_t>(balls_);
-  const auto mm = static_cast<std::size_t>(m_);
   const TaskComparisonSettings& s = *q.settings;
-  float acc[2][kChunk], pos[kChunk], neg[kChunk];
-  for (std::uint32_t c = begin; c < end; c += kChunk) {
-    const std::uint32_t len = std::min(kChunk, end - c);
-    for (std::size_t half = 0; half < 2; ++half) {
-      float* a = acc[half];
-      std::fill_n(a, len, 0.0f);
-      const std::size_t k0 = half * mm;
-      for (std::size_t k = k0; k < k0 + plain; ++k) {
-        const float* p = block + k * n + (c - begin);
-        const float z = q.z_f[k];
-        for (std::uint32_t t = 0; t < len; ++t) {
-          const float d = z - p[t];
-          a[t] += d * d;
-        }
-      }
-      for (std::size_t b = 0; b < balls; ++b) {
-        std::fill_n(pos, len, 0.0f);
-        std::fill_n(neg, len, 0.0f);
-        for (std::size_t k = k0 + plain + 4 * b; k < k0 + plain + 4 * b + 4; ++k) {
-          const float* p = block + k * n + (c - begin);
-          const float z = q.z_f[k];
-          for (std::uint32_t t = 0; t < len; ++t) {
-            const float d = z - p[t], e = z + p[t];
-            pos[t] += d * d;
-            neg[t] += e * e;
-          }
-        }
-        for (std::uint32_t t = 0; t < len; ++t) a[t] += std::min(pos[t], neg[t]);
-      }
-    }
-    for (std::uint32_t t = 0; t < len; ++t) {
-      const double sum =
-          std::sqrt(static_cast<double>(acc[0][t])) + std::sqrt(static_cast<double>(acc[1][t]));
-      const double bound = s.h1 * (sum * (1.0 - q.float_rslack) - 2.0 * q.float_slack);
-      ++best.scanned;
-      // The leaf's obstacle bound holds for each of its tasks: most are pruned here without
-      // reading their obstacles (a cache miss each).
-      if ((bound + obstacle_bound) * (1.0 - kBoundRelativeSlack) > best.bound()) continue;
-      scan(tree_, c + t, q, best, bound);
+  task_index_detail::LeafQuery lq{q.z_f,
+                                  static_cast<std::size_t>(plain_),
+                                  static_cast<std::size_t>(balls_),
+                                  static_cast<std::size_t>(m_),
+                                  s.h1,
+                                  1.0 - q.float_rslack,
+                                  2.0 * q.float_slack,
+                                  obstacle_bound,
+                                  0.0};
+  std::uint32_t index[kMaxLeafChunk];
+  double bound[kMaxLeafChunk];
+  for (std::uint32_t c = begin; c < end; c += kMaxLeafChunk) {
+    const std::uint32_t len = std::min<std::uint32_t>(kMaxLeafChunk, end - c);
+    lq.limit = best.bound();
+    const std::size_t count = task_index_detail::leaf_candidates(leaf_isa_, lq, block + (c - begin),
+                                                                 n, len, index, bound);
+    best.scanned += len;
+    for (std::size_t i = 0; i < count; ++i) {
+      // The leaf's obstacle bound holds for each of its tasks: most are pruned without reading
+      // their obstacles (a cache miss each).
+      if ((bound[i] + obstacle_bound) * (1.0 - kBoundRelativeSlack) > best.bound()) continue;
+      scan(tree_, c + index[i], q, best, bound[i]);
     }
   }
+}
+
+void TaskIndex::set_leaf_scan_isa(task_index_detail::LeafScanIsa isa) {
+  AGP_DEMAND(task_index_detail::leaf_scan_isa_available(isa),
+             "task index: this CPU has no " << task_index_detail::leaf_scan_isa_name(isa));
+  leaf_isa_ = isa;
 }
 
 ExampleMatch TaskIndex::pick(ConfigView c_init, ConfigView c_goal, const LocalObstacles& obstacles,

@@ -200,6 +200,71 @@ TEST_F(TaskIndexTest, AnswersExactlyAsTheLinearScan) {
   EXPECT_LT(evaluated / queries, tasks.size() / 5) << "mean evaluated " << evaluated / queries;
 }
 
+TEST_F(TaskIndexTest, LeafScanIsSameOnEveryInstructionSet) {
+  using task_index_detail::LeafScanIsa;
+  // The kernel alone: random blocks (2 plain coordinates and a ball per half), every length.
+  Rng rng(5);
+  const std::size_t plain = 2, balls = 1, m = plain + 4 * balls, stride = 70;
+  std::vector<float> block(2 * m * stride), z(2 * m);
+  for (float& x : block) x = static_cast<float>(rng.uniform(-2.0, 2.0));
+  for (float& x : z) x = static_cast<float>(rng.uniform(-2.0, 2.0));
+  task_index_detail::LeafQuery lq{z.data(), plain, balls, m, 1.5, 1.0 - 1e-6, 1e-7, 0.25, 0.0};
+  lq.limit = 10.0;  // about half pass
+  std::size_t passed = 0, bounded = 0;
+  for (std::size_t len = 1; len <= task_index_detail::kMaxLeafChunk; ++len) {
+    std::uint32_t index_base[64], index_other[64];
+    double bound_base[64], bound_other[64];
+    const std::size_t n_base = task_index_detail::leaf_candidates(
+        LeafScanIsa::kBase, lq, block.data(), stride, len, index_base, bound_base);
+    passed += n_base;
+    bounded += len;
+    for (LeafScanIsa isa : {LeafScanIsa::kAvx2}) {
+      if (!task_index_detail::leaf_scan_isa_available(isa)) continue;
+      const std::size_t n = task_index_detail::leaf_candidates(isa, lq, block.data(), stride, len,
+                                                               index_other, bound_other);
+      ASSERT_EQ(n, n_base) << "len " << len;
+      for (std::size_t i = 0; i < n; ++i) {
+        EXPECT_EQ(index_other[i], index_base[i]);
+        EXPECT_EQ(bound_other[i], bound_base[i]);  // bit for bit
+      }
+    }
+  }
+  EXPECT_GT(passed, bounded / 10);  // some pass, some do not
+  EXPECT_LT(passed, bounded * 9 / 10);
+  // Whole searches forced onto each: the same answers and the same counters.
+  std::vector<TaskRecord> tasks;
+  TaskIndex index(space);
+  for (int i = 0; i < 2000; ++i) {
+    tasks.push_back(random_task(rng, 1, 3));
+    tasks.back().id = i + 1;
+    index.add_unindexed(tasks.back());
+  }
+  index.rebuild();
+  TaskComparisonSettings s;
+  s.max_distance = 4.0;
+  for (int q = 0; q < 50; ++q) {
+    const VecX ci = test::random_arm_config(rng), cg = test::random_arm_config(rng);
+    const LocalObstacles obs = test::random_obstacles(rng, 2);
+    const ConfigView a(ci.data(), 6), b(cg.data(), 6);
+    index.set_leaf_scan_isa(LeafScanIsa::kBase);
+    const ExampleMatch base = index.pick(a, b, obs, s);
+    ASSERT_EQ(base.index, pick_example_linear(space, a, b, obs, tasks, s)) << "query " << q;
+    for (LeafScanIsa isa : {LeafScanIsa::kAvx2}) {
+      if (!task_index_detail::leaf_scan_isa_available(isa)) {
+        EXPECT_THROW(index.set_leaf_scan_isa(isa), Error);
+        continue;
+      }
+      index.set_leaf_scan_isa(isa);
+      const ExampleMatch other = index.pick(a, b, obs, s);
+      EXPECT_EQ(other.index, base.index) << "query " << q;
+      EXPECT_EQ(other.distance.total, base.distance.total);
+      EXPECT_EQ(other.scanned, base.scanned);
+      EXPECT_EQ(other.evaluated, base.evaluated);
+      EXPECT_EQ(other.visited_nodes, base.visited_nodes);
+    }
+  }
+}
+
 TEST_F(TaskIndexTest, UnindexedTailAndIncrementalAdds) {
   Rng rng(7);
   std::vector<TaskRecord> tasks;

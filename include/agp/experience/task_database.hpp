@@ -52,6 +52,36 @@ struct ExampleMatch {
   bool found() const { return index >= 0; }
 };
 
+namespace task_index_detail {
+
+// Relative slack on every lower bound of the search (see task_database.cpp).
+inline constexpr double kBoundRelativeSlack = 1e-9;
+// The leaf scan's unit: the tasks of a leaf are bounded this many at a time.
+inline constexpr std::size_t kMaxLeafChunk = 64;
+
+// What the leaf scan needs of a query (src/experience/task_leaf_scan.cpp).
+struct LeafQuery {
+  const float* z;  // the query's embedding as floats, 2m
+  std::size_t plain, balls, m;
+  // A task's configuration bound: h1 ((|g_init| + |g_goal|) one_minus_rslack - two_slack), the
+  // gaps g in float, their roots and the rest in double.
+  double h1, one_minus_rslack, two_slack;
+  double obstacle_bound;  // of every task of the leaf
+  double limit;           // a task passes unless (bound + obstacle_bound)(1 - rel. slack) > limit
+};
+
+enum class LeafScanIsa : std::uint8_t { kBase, kAvx2 };  // ordered: each implies the last
+// The tasks t < len of a leaf block (coordinate k of task t at block[k stride + t]) that pass:
+// writes their t and configuration bound, returns how many. Every ISA returns the same.
+std::size_t leaf_candidates(LeafScanIsa isa, const LeafQuery& q, const float* block,
+                            std::size_t stride, std::size_t len, std::uint32_t* index,
+                            double* bound);
+LeafScanIsa best_leaf_scan_isa();
+bool leaf_scan_isa_available(LeafScanIsa isa);
+const char* leaf_scan_isa_name(LeafScanIsa isa);
+
+}  // namespace task_index_detail
+
 class TaskIndex {
  public:
   // Tasks added since the last kd-tree build are scanned linearly; past this many the tree is
@@ -76,6 +106,10 @@ class TaskIndex {
   const TaskRecord& record(std::size_t i) const { return records_.at(i); }
   const ConfigSpace& space() const { return space_; }
   int embedding_dimension() const { return m_; }  // m, per configuration
+  // The leaf scan's instruction set: the best the CPU has, unless set (tests compare them;
+  // demands leaf_scan_isa_available()).
+  task_index_detail::LeafScanIsa leaf_scan_isa() const { return leaf_isa_; }
+  void set_leaf_scan_isa(task_index_detail::LeafScanIsa isa);
 
   // DBPICKTASK: the example with the smallest dist(T, T') <= settings.max_distance (ties: the
   // smaller id). Thread-safe against other const calls.
@@ -168,6 +202,7 @@ class TaskIndex {
   std::size_t node_stride_ = 0;    // 4m + 2 kObstacleFloats
   double max_obstacle_abs_ = 0.0;  // largest |coordinate| of the obstacle boxes in node_f_
   std::size_t indexed_ = 0;
+  task_index_detail::LeafScanIsa leaf_isa_ = task_index_detail::best_leaf_scan_isa();
 };
 
 struct TaskDatabaseOptions {
