@@ -296,7 +296,8 @@ void TaskIndex::clear() {
   tree_.clear();
   tail_.clear();
   nodes_.clear();
-  node_f_.clear();
+  node_box_f_.clear();
+  node_obstacle_f_.clear();
   point_f_.clear();
   max_abs_ = 0.0;
   max_obstacle_abs_ = 0.0;
@@ -318,7 +319,8 @@ void TaskIndex::rebuild() {
   std::vector<std::uint32_t> order(n);
   for (std::uint32_t i = 0; i < n; ++i) order[i] = i;
   nodes_.clear();
-  node_f_.clear();
+  node_box_f_.clear();
+  node_obstacle_f_.clear();
   tree_.clear();
   tail_.clear();
   point_f_.clear();
@@ -327,10 +329,13 @@ void TaskIndex::rebuild() {
   indexed_ = 0;
   if (n == 0) return;
   const std::size_t nodes_max = 2 * (n / kLeafSize + 1);
-  node_stride_ = 2 * dim + 2 * kObstacleFloats;
   nodes_.reserve(nodes_max);
-  node_f_.reserve(nodes_max * node_stride_);
-  build_node(order, points, features, 0, n, 0);
+  node_box_f_.reserve(nodes_max * 2 * dim);
+  node_obstacle_f_.reserve(nodes_max * 2 * kObstacleFloats);
+  nodes_.resize(1);
+  node_box_f_.resize(2 * dim);
+  node_obstacle_f_.resize(2 * kObstacleFloats);
+  build_node(0, order, points, features, 0, n, 0);
   // Slots in leaf order: a node covers slots [begin, end).
   tree_.task.reserve(n);
   tree_.point.reserve(points.size());
@@ -381,12 +386,10 @@ struct TaskIndex::Nearest {
   double bound() const { return worst; }
 };
 
-int TaskIndex::build_node(std::vector<std::uint32_t>& order, const std::vector<double>& points,
-                          const std::vector<double>& features, std::uint32_t begin,
-                          std::uint32_t end, int depth) {
+void TaskIndex::build_node(int id, std::vector<std::uint32_t>& order,
+                           const std::vector<double>& points, const std::vector<double>& features,
+                           std::uint32_t begin, std::uint32_t end, int depth) {
   const std::size_t dim = 2 * static_cast<std::size_t>(m_);
-  const int id = static_cast<int>(nodes_.size());
-  nodes_.push_back(Node{});
   Node node;
   node.begin = begin;
   node.end = end;
@@ -411,19 +414,18 @@ int TaskIndex::build_node(std::vector<std::uint32_t>& order, const std::vector<d
     extend_boxes(o.init, obstacles[0], kBoxesPerFrame);
     extend_boxes(o.goal, obstacles[1], kBoxesPerFrame);
   }
-  // The node's float record (see node_f_).
-  const std::size_t rec = node_f_.size();
-  node_f_.resize(rec + node_stride_);
-  float* r = node_f_.data() + rec;
+  // The node's float records (see node_box_f_).
+  float* r = node_box_f_.data() + static_cast<std::size_t>(id) * 2 * dim;
   for (std::size_t k = 0; k < dim; ++k) {
     r[k] = round_down(box_lo[k]);
     r[dim + k] = round_up(box_hi[k]);
   }
+  float* ro = node_obstacle_f_.data() + static_cast<std::size_t>(id) * 2 * kObstacleFloats;
   for (int frame = 0; frame < 2; ++frame) {
     const ObstacleBoxes& b = obstacles[frame];
     node.obstacle_flags[frame] =
         static_cast<std::uint8_t>((b.any_empty ? 1u : 0u) | (b.any_nonempty ? 2u : 0u));
-    float* lo = r + 2 * dim + static_cast<std::size_t>(frame) * kObstacleFloats;
+    float* lo = ro + static_cast<std::size_t>(frame) * kObstacleFloats;
     float* hi = lo + kObstacleFloats / 2;
     for (int k = 0; k < 3; ++k)
       for (int j = 0; j < kBoxesPerFrame; ++j) {
@@ -435,7 +437,7 @@ int TaskIndex::build_node(std::vector<std::uint32_t>& order, const std::vector<d
       }
   }
   nodes_[static_cast<std::size_t>(id)] = node;
-  if (end - begin <= kLeafSize || depth > 60) return id;
+  if (end - begin <= kLeafSize || depth > 60) return;
   // Split at the median of the widest coordinate, configuration or obstacle feature, weighted
   // as the default metric weighs them (h1 per unit of embedding, h2 per metre).
   const TaskComparisonSettings defaults;
@@ -457,7 +459,7 @@ int TaskIndex::build_node(std::vector<std::uint32_t>& order, const std::vector<d
       on_feature = true;
     }
   }
-  if (!(widest > 0.0)) return id;  // all points equal: one leaf
+  if (!(widest > 0.0)) return;  // all points equal: one leaf
   const std::uint32_t mid = begin + (end - begin) / 2;
   const std::vector<double>& values = on_feature ? features : points;
   const std::size_t stride = on_feature ? kFeatureDims : dim;
@@ -465,11 +467,13 @@ int TaskIndex::build_node(std::vector<std::uint32_t>& order, const std::vector<d
                    [&](std::uint32_t a, std::uint32_t b) {
                      return values[a * stride + axis] < values[b * stride + axis];
                    });
-  const int left = build_node(order, points, features, begin, mid, depth + 1);
-  const int right = build_node(order, points, features, mid, end, depth + 1);
+  const auto left = static_cast<int>(nodes_.size());
   nodes_[static_cast<std::size_t>(id)].left = left;
-  nodes_[static_cast<std::size_t>(id)].right = right;
-  return id;
+  nodes_.resize(nodes_.size() + 2);
+  node_box_f_.resize(nodes_.size() * 2 * dim);
+  node_obstacle_f_.resize(nodes_.size() * 2 * kObstacleFloats);
+  build_node(left, order, points, features, begin, mid, depth + 1);
+  build_node(left + 1, order, points, features, mid, end, depth + 1);
 }
 
 // Lower bounds of dist(T, T') over the tasks T' under `node`, from its float record: of its
@@ -477,7 +481,7 @@ int TaskIndex::build_node(std::vector<std::uint32_t>& order, const std::vector<d
 // of its obstacle part (weighted by h2).
 double TaskIndex::node_config_bound(int node, const Query& q) const {
   const std::size_t dim = 2 * static_cast<std::size_t>(m_);
-  const float* lo = node_f_.data() + static_cast<std::size_t>(node) * node_stride_;
+  const float* lo = node_box_f_.data() + static_cast<std::size_t>(node) * 2 * dim;
   const float* hi = lo + dim;
   const auto mm = static_cast<std::size_t>(m_);
   const auto plain = static_cast<std::size_t>(plain_), balls = static_cast<std::size_t>(balls_);
@@ -492,8 +496,7 @@ double TaskIndex::node_obstacle_bound(int node, const Query& q) const {
   const TaskComparisonSettings& s = *q.settings;
   if (s.h2 == 0.0) return 0.0;
   const Node& n = nodes_[static_cast<std::size_t>(node)];
-  const float* r = node_f_.data() + static_cast<std::size_t>(node) * node_stride_ +
-                   4 * static_cast<std::size_t>(m_);
+  const float* r = node_obstacle_f_.data() + static_cast<std::size_t>(node) * 2 * kObstacleFloats;
   constexpr std::size_t kHalf = kObstacleFloats / 2;
   return s.h2 * (obstacle_bound<kBoxesPerFrame>(r, r + kHalf, n.obstacle_flags[0], q.obstacles_f,
                                                 q.num_init, s.missing_obstacle_cost,
@@ -665,7 +668,9 @@ std::size_t TaskIndex::search(ConfigView c_init, ConfigView c_goal, const LocalO
     if (!nodes_.empty()) {
       // A node enters the heap with the bound of its configuration part (at least its
       // parent's full bound); the obstacle part is added when it comes out, and it goes back in
-      // when that makes it larger than the next one's.
+      // when that makes it larger than the next one's. An expansion goes on into the child of
+      // smaller bound at once when that is still the smallest (the order is best-first all the
+      // same; a heap round trip saved per node).
       struct Entry {
         double bound;      // slackened lower bound of every task under the node
         double config;     // node_config_bound
@@ -676,27 +681,40 @@ std::size_t TaskIndex::search(ConfigView c_init, ConfigView c_goal, const LocalO
       };
       std::vector<Entry> heap;
       heap.reserve(256);
-      const auto push = [&](int node, double parent_bound) {
-        const double config = node_config_bound(node, q);
-        const double b = std::max(parent_bound, config * (1.0 - kBoundRelativeSlack));
-        if (b > best.bound()) return;
-        heap.push_back({b, config, 0.0, node, false});
+      const auto prefetch_obstacles = [&](int node) {
+        const float* r =
+            node_obstacle_f_.data() + static_cast<std::size_t>(node) * 2 * kObstacleFloats;
+        for (std::size_t f = 0; f < 2 * kObstacleFloats; f += 16) __builtin_prefetch(r + f);
+        __builtin_prefetch(r + 2 * kObstacleFloats - 1);
+      };
+      const auto push = [&](const Entry& e) {
+        prefetch_obstacles(e.node);
+        heap.push_back(e);
         std::push_heap(heap.begin(), heap.end());
       };
-      push(0, -std::numeric_limits<double>::infinity());
-      while (!heap.empty()) {
-        std::pop_heap(heap.begin(), heap.end());
-        Entry e = heap.back();
-        heap.pop_back();
-        if (e.bound > best.bound()) break;
+      const auto child = [&](int node, double parent_bound) {
+        const double config = node_config_bound(node, q);
+        return Entry{std::max(parent_bound, config * (1.0 - kBoundRelativeSlack)), config, 0.0,
+                     node, false};
+      };
+      Entry e = child(0, -std::numeric_limits<double>::infinity());
+      bool have = e.bound <= best.bound();  // e is the next node to open
+      while (have || !heap.empty()) {
+        if (!have) {
+          std::pop_heap(heap.begin(), heap.end());
+          e = heap.back();
+          heap.pop_back();
+          if (e.bound > best.bound()) break;  // and so is every other
+        }
+        have = false;
+        if (e.bound > best.bound()) continue;
         if (!e.full) {
           e.obstacles = node_obstacle_bound(e.node, q);
           e.bound = std::max(e.bound, (e.config + e.obstacles) * (1.0 - kBoundRelativeSlack));
           e.full = true;
           if (e.bound > best.bound()) continue;
           if (!heap.empty() && e.bound > heap.front().bound) {
-            heap.push_back(e);
-            std::push_heap(heap.begin(), heap.end());
+            push(e);
             continue;
           }
         }
@@ -706,8 +724,18 @@ std::size_t TaskIndex::search(ConfigView c_init, ConfigView c_goal, const LocalO
           scan_leaf(node.begin, node.end, e.obstacles, q, best);
           continue;
         }
-        push(node.left, e.bound);
-        push(node.right, e.bound);
+        Entry near = child(node.left, e.bound), far = child(node.left + 1, e.bound);
+        if (far.bound < near.bound) std::swap(near, far);
+        if (far.bound <= best.bound()) push(far);
+        if (near.bound <= best.bound()) {
+          if (heap.empty() || near.bound <= heap.front().bound) {
+            prefetch_obstacles(near.node);
+            e = near;
+            have = true;
+          } else {
+            push(near);
+          }
+        }
       }
     }
   }

@@ -141,15 +141,18 @@ class TaskIndex {
     bool any_nonempty = false;  // some task has at least one
   };
   struct Node {
-    std::uint32_t begin = 0, end = 0;    // range of slots in tree_
-    std::int32_t left = -1, right = -1;  // children (inner nodes); -1 for a leaf
+    std::uint32_t begin = 0, end = 0;  // range of slots in tree_
+    // Children (inner nodes): left, and right = left + 1 (siblings are adjacent, so the two
+    // boxes an expansion reads are one run of memory); -1 for a leaf.
+    std::int32_t left = -1;
     // Per frame (init, goal): bit 0 some task has no obstacle there, bit 1 some task has one.
     std::uint8_t obstacle_flags[2] = {0, 0};
   };
-  // What a search reads of a node, one record of node_stride_ floats per node, rounded outwards
-  // (lo down, hi up) so that float bounds never exceed the double ones: the configuration box
-  // lo[2m], hi[2m], then per frame the obstacle boxes lo[3][kBoxesPerFrame], hi[3][...]. One
-  // contiguous record is a few cache lines; a search is bound by memory, not arithmetic.
+  // What a search reads of a node, as floats rounded outwards (lo down, hi up) so that float
+  // bounds never exceed the double ones: its configuration box lo[2m], hi[2m] (node_box_f_,
+  // read when the node is pushed), and per frame its obstacle boxes lo[3][kBoxesPerFrame],
+  // hi[3][...] (node_obstacle_f_, read when it comes out of the heap, prefetched when it goes
+  // in). A search is bound by memory, not arithmetic.
   static constexpr std::size_t kObstacleFloats = 2 * 3 * kBoxesPerFrame;  // per frame
   // Flat copies of tasks in the order they are scanned (leaf order for the tree), so that a
   // leaf is one contiguous run of memory.
@@ -170,9 +173,10 @@ class TaskIndex {
                      ExampleMatch* out) const;
   void embed(ConfigView q, double* out) const;
   void append_slot(Slots& slots, std::uint32_t task, const double* point) const;
-  int build_node(std::vector<std::uint32_t>& order, const std::vector<double>& points,
-                 const std::vector<double>& features, std::uint32_t begin, std::uint32_t end,
-                 int depth);
+  // Fills node `id` (allocated by its parent) and builds its subtree.
+  void build_node(int id, std::vector<std::uint32_t>& order, const std::vector<double>& points,
+                  const std::vector<double>& features, std::uint32_t begin, std::uint32_t end,
+                  int depth);
   double node_config_bound(int node, const Query& q) const;
   double node_obstacle_bound(int node, const Query& q) const;
   // One task; `config_bound` is a lower bound of its configuration part already known (NaN:
@@ -198,9 +202,9 @@ class TaskIndex {
   double max_abs_ = 0.0;  // largest |coordinate| of the embeddings in point_f_
   Slots tail_;            // tasks [indexed_, size()) in insertion order
   std::vector<Node> nodes_;
-  std::vector<float> node_f_;      // nodes_.size() * node_stride_
-  std::size_t node_stride_ = 0;    // 4m + 2 kObstacleFloats
-  double max_obstacle_abs_ = 0.0;  // largest |coordinate| of the obstacle boxes in node_f_
+  std::vector<float> node_box_f_;       // 4m per node
+  std::vector<float> node_obstacle_f_;  // 2 kObstacleFloats per node
+  double max_obstacle_abs_ = 0.0;       // largest |coordinate| of the boxes in node_obstacle_f_
   std::size_t indexed_ = 0;
   task_index_detail::LeafScanIsa leaf_isa_ = task_index_detail::best_leaf_scan_isa();
 };
