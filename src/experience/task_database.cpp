@@ -437,7 +437,7 @@ void TaskIndex::build_node(int id, std::vector<std::uint32_t>& order,
       }
   }
   nodes_[static_cast<std::size_t>(id)] = node;
-  if (end - begin <= kLeafSize || depth > 60) return;
+  if (end - begin <= kLeafSize || depth >= kMaxDepth) return;
   // Split at the median of the widest coordinate, configuration or obstacle feature, weighted
   // as the default metric weighs them (h1 per unit of embedding, h2 per metre).
   const TaskComparisonSettings defaults;
@@ -661,81 +661,58 @@ std::size_t TaskIndex::search(ConfigView c_init, ConfigView c_goal, const LocalO
                   obstacle_rslack, obstacle_slack, obstacles.init.size(), obstacles.goal.size(),
                   &settings};
 
-    // Unindexed tasks first (the most recent ones), then best-first over the tree: the node of
-    // smallest bound is opened next, and the search ends when that bound exceeds the best total.
+    // Unindexed tasks first (the most recent ones), then the tree.
     for (std::size_t i = 0; i < tail_.size(); ++i)
       scan(tail_, i, q, best, std::numeric_limits<double>::quiet_NaN());
     if (!nodes_.empty()) {
-      // A node enters the heap with the bound of its configuration part (at least its
-      // parent's full bound); the obstacle part is added when it comes out, and it goes back in
-      // when that makes it larger than the next one's. An expansion goes on into the child of
-      // smaller bound at once when that is still the smallest (the order is best-first all the
-      // same; a heap round trip saved per node).
+      // Depth first, the child of smaller bound first, from a stack of the nodes still to
+      // open. Best-first (a heap) opened up to 10 % fewer nodes but was up to twice as slow: a
+      // heap costs a sift per node, and jumping between subtrees defeats the caches and the
+      // prefetcher, while depth first walks the sibling-adjacent records and leaf-ordered
+      // blocks in order. The answer does not depend on the order: every prune compares a lower
+      // bound with the k-th best so far, strictly, so a task tying it is still scanned.
+      //
+      // A node enters the stack with the bound of its configuration part (at least its
+      // parent's full bound); the obstacle part, costlier, is added when it comes out (ordering
+      // the children by their full bounds was slower).
       struct Entry {
-        double bound;      // slackened lower bound of every task under the node
-        double config;     // node_config_bound
-        double obstacles;  // node_obstacle_bound (when full)
+        double bound;   // slackened lower bound of every task under the node
+        double config;  // node_config_bound
         int node;
-        bool full;  // bound includes the obstacle part
-        bool operator<(const Entry& o) const { return bound > o.bound; }  // min-heap
       };
-      std::vector<Entry> heap;
-      heap.reserve(256);
-      const auto prefetch_obstacles = [&](int node) {
+      // One pending sibling per level, plus the two children of the node being expanded.
+      Entry stack[kMaxDepth + 2];
+      std::size_t top = 0;
+      const auto push = [&](const Entry& c) {
+        // Its obstacle boxes are read when it comes out.
         const float* r =
-            node_obstacle_f_.data() + static_cast<std::size_t>(node) * 2 * kObstacleFloats;
+            node_obstacle_f_.data() + static_cast<std::size_t>(c.node) * 2 * kObstacleFloats;
         for (std::size_t f = 0; f < 2 * kObstacleFloats; f += 16) __builtin_prefetch(r + f);
         __builtin_prefetch(r + 2 * kObstacleFloats - 1);
-      };
-      const auto push = [&](const Entry& e) {
-        prefetch_obstacles(e.node);
-        heap.push_back(e);
-        std::push_heap(heap.begin(), heap.end());
+        stack[top++] = c;
       };
       const auto child = [&](int node, double parent_bound) {
         const double config = node_config_bound(node, q);
-        return Entry{std::max(parent_bound, config * (1.0 - kBoundRelativeSlack)), config, 0.0,
-                     node, false};
+        return Entry{std::max(parent_bound, config * (1.0 - kBoundRelativeSlack)), config, node};
       };
-      Entry e = child(0, -std::numeric_limits<double>::infinity());
-      bool have = e.bound <= best.bound();  // e is the next node to open
-      while (have || !heap.empty()) {
-        if (!have) {
-          std::pop_heap(heap.begin(), heap.end());
-          e = heap.back();
-          heap.pop_back();
-          if (e.bound > best.bound()) break;  // and so is every other
-        }
-        have = false;
+      push(child(0, -std::numeric_limits<double>::infinity()));
+      while (top > 0) {
+        const Entry e = stack[--top];
         if (e.bound > best.bound()) continue;
-        if (!e.full) {
-          e.obstacles = node_obstacle_bound(e.node, q);
-          e.bound = std::max(e.bound, (e.config + e.obstacles) * (1.0 - kBoundRelativeSlack));
-          e.full = true;
-          if (e.bound > best.bound()) continue;
-          if (!heap.empty() && e.bound > heap.front().bound) {
-            push(e);
-            continue;
-          }
-        }
+        const double obstacle_part = node_obstacle_bound(e.node, q);
+        const double bound =
+            std::max(e.bound, (e.config + obstacle_part) * (1.0 - kBoundRelativeSlack));
+        if (bound > best.bound()) continue;
         ++best.visited_nodes;
         const Node& node = nodes_[static_cast<std::size_t>(e.node)];
         if (node.left < 0) {
-          scan_leaf(node.begin, node.end, e.obstacles, q, best);
+          scan_leaf(node.begin, node.end, obstacle_part, q, best);
           continue;
         }
-        Entry near = child(node.left, e.bound), far = child(node.left + 1, e.bound);
+        Entry near = child(node.left, bound), far = child(node.left + 1, bound);
         if (far.bound < near.bound) std::swap(near, far);
         if (far.bound <= best.bound()) push(far);
-        if (near.bound <= best.bound()) {
-          if (heap.empty() || near.bound <= heap.front().bound) {
-            prefetch_obstacles(near.node);
-            e = near;
-            have = true;
-          } else {
-            push(near);
-          }
-        }
+        if (near.bound <= best.bound()) push(near);
       }
     }
   }

@@ -88,6 +88,7 @@ class TaskIndex {
   // rebuilt (O(n log n)), so a query never scans more than this many unindexed tasks.
   static constexpr std::size_t kMaxUnindexed = 128;
   static constexpr std::size_t kLeafSize = 64;
+  static constexpr int kMaxDepth = 61;  // a node this deep is a leaf
 
   explicit TaskIndex(const ConfigSpace& space);
 
