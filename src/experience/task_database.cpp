@@ -522,15 +522,17 @@ void TaskIndex::scan(const Slots& slots, std::size_t slot, const Query& q, Neare
     if (config_bound * (1.0 - kBoundRelativeSlack) > best.bound()) return;
   }
 
-  // The obstacle term is exact and cheap (a few obstacles a frame): take it before the metric.
+  // The obstacle term is exact and cheap (a few obstacles a frame): take it before the metric,
+  // the init frame's part first (alone a lower bound: the goal frame's is >= 0).
   const std::uint32_t* ob = slots.obstacle_begin.data() + 2 * slot;
   const double* xyz = slots.obstacle_xyz.data();
+  const double init_term = obstacle_term_flat(q.obstacles_xyz, q.num_init, xyz + 3 * ob[0],
+                                              ob[1] - ob[0], s.missing_obstacle_cost);
+  if ((config_bound + s.h2 * init_term) * (1.0 - kBoundRelativeSlack) > best.bound()) return;
   TaskDistance d;
-  d.obstacles =
-      s.h2 * (obstacle_term_flat(q.obstacles_xyz, q.num_init, xyz + 3 * ob[0], ob[1] - ob[0],
-                                 s.missing_obstacle_cost) +
-              obstacle_term_flat(q.obstacles_xyz + 3 * q.num_init, q.num_goal, xyz + 3 * ob[1],
-                                 ob[2] - ob[1], s.missing_obstacle_cost));
+  d.obstacles = s.h2 * (init_term + obstacle_term_flat(q.obstacles_xyz + 3 * q.num_init, q.num_goal,
+                                                       xyz + 3 * ob[1], ob[2] - ob[1],
+                                                       s.missing_obstacle_cost));
   if ((config_bound + d.obstacles) * (1.0 - kBoundRelativeSlack) > best.bound()) return;
 
   const auto nq = static_cast<std::size_t>(nq_);
