@@ -190,6 +190,7 @@ double obstacle_bound(const float* lo, const float* hi, std::uint8_t flags, cons
 // in each frame (the frame origin when there are none), so that tasks whose obstacles sit in
 // similar places share subtrees and the per-node obstacle boxes stay tight.
 constexpr std::size_t kFeatureDims = 6;
+constexpr double kFeatureWeight = 0.25;  // see build_node
 void obstacle_features(const LocalObstacles& o, double* f) {
   for (int frame = 0; frame < 2; ++frame) {
     const std::vector<LocalObstacle>& list = frame == 0 ? o.init : o.goal;
@@ -439,7 +440,10 @@ void TaskIndex::build_node(int id, std::vector<std::uint32_t>& order,
   nodes_[static_cast<std::size_t>(id)] = node;
   if (end - begin <= kLeafSize || depth >= kMaxDepth) return;
   // Split at the median of the widest coordinate, configuration or obstacle feature, weighted
-  // as the default metric weighs them (h1 per unit of embedding, h2 per metre).
+  // h1 per unit of embedding and kFeatureWeight h2 per metre of obstacle centroid (a split of
+  // the centroid tightens the per-name obstacle boxes far less than h2 times its width: with
+  // the full h2 the humanoid benchmarks scanned up to 1.8x more tasks; features still split
+  // tasks whose configurations coincide).
   const TaskComparisonSettings defaults;
   std::size_t axis = 0;
   bool on_feature = false;
@@ -452,7 +456,7 @@ void TaskIndex::build_node(int id, std::vector<std::uint32_t>& order,
     }
   }
   for (std::size_t k = 0; k < kFeatureDims; ++k) {
-    const double w = defaults.h2 * (f_hi[k] - f_lo[k]);
+    const double w = kFeatureWeight * defaults.h2 * (f_hi[k] - f_lo[k]);
     if (w > widest) {
       widest = w;
       axis = k;
