@@ -14,11 +14,13 @@
 //   h1 * (|box gap of the init part| + |box gap of the goal part|) of the h1 terms of every task
 //   under it, plus h2 times a lower bound of the obstacle term from per-node obstacle boxes,
 //   and a node is skipped when that bound exceeds the best total found so far (initially the
-//   similarity threshold). Node bounds are computed from float copies of the boxes rounded
-//   outwards, slackened for float rounding; leaves are scanned with a float copy of the
-//   embedding (slackened bound) plus the leaf's obstacle bound, survivors with the exact
-//   obstacle term and metric. The answer is exactly the one of pick_example_linear
-//   (task_comparison.hpp), which the tests check.
+//   similarity threshold). The tree is searched depth first, the child of smaller bound first.
+//   Node bounds are computed from float copies of the boxes rounded outwards, slackened for
+//   float rounding; leaves are scanned with a float copy of the embedding (slackened bound,
+//   computed by a kernel built for the baseline and for AVX2, picked at run time, both giving
+//   the same bounds) plus the leaf's obstacle bound, survivors with the exact obstacle term
+//   (init frame first) and metric. The answer is exactly the one of pick_example_linear
+//   (task_comparison.hpp), whatever the search order, which the tests check.
 //
 // TaskDatabase: SQLite persistence (one row per task), schema versioned with application_id
 //   (kApplicationId, "AGP1") and user_version (kSchemaVersion), WAL journal, one transaction
