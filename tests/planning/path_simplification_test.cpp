@@ -212,6 +212,73 @@ TEST(PathSimplification, PartialShortcutsKeepTheFineGuarantee) {
   }
 }
 
+// A SegmentingBoxChecker that also records the states its edge checks visit.
+class RecordingChecker : public test::SegmentingBoxChecker {
+ public:
+  using SegmentingBoxChecker::SegmentingBoxChecker;
+  bool is_motion_valid(ConfigView a, ConfigView b) {
+    const int n = motion_segments(a, b);
+    std::vector<double> q(a.size());
+    for (int k = 1; k < n; ++k) {
+      for (std::size_t i = 0; i < a.size(); ++i)
+        q[i] = a[i] + static_cast<double>(k) / n * (b[i] - a[i]);
+      if (!is_valid(ConfigView(q))) return false;  // is_valid records it
+    }
+    return true;
+  }
+};
+
+// The fine guarantee, computed apart from the validation code: along every edge of a returned
+// path, the states some check visited (on the edge's segment: the raw path's fine check
+// covers the pieces of raw edges) include both ends and are spaced <= the fine resolution.
+// For every post-processing (vertex and partial shortcuts, smoothing) with the raw path
+// validated by the caller as the planners do, behind a coarse checker that steps over thin
+// walls.
+TEST(PathSimplification, EveryReturnedEdgeIsCoveredAtTheFineResolution) {
+  const BoxSpace space(2, 0.0, 1.0);
+  const std::vector<test::Box> thin{test::Box{{0.49, 0.0}, {0.51, 0.6}}};
+  const double coarse = 0.05, fine = 0.0125;
+  Rng rng(12);
+  for (int variant = 0; variant < 4; ++variant) {
+    SimplifySettings s;
+    s.partial_shortcut_attempts = variant & 1 ? 100 : 0;
+    s.smooth = (variant & 2) != 0;
+    for (int trial = 0; trial < 12; ++trial) {
+      const Path raw = zigzag_over_wall(20, rng);
+      RecordingChecker checker(2, thin, coarse);
+      // The planners' history of a raw path: waypoints checked, edges checked, then the fine
+      // re-validation between the checker's states.
+      for (std::size_t i = 0; i < raw.size(); ++i) ASSERT_TRUE(checker.is_valid(raw[i]));
+      for (std::size_t i = 0; i + 1 < raw.size(); ++i)
+        ASSERT_TRUE(checker.is_motion_valid(raw[i], raw[i + 1]));
+      std::vector<double> scratch(2);
+      ASSERT_EQ(first_invalid_edge(space, checker, raw, fine, ConfigSpan(scratch), CheckEveryEdge{},
+                                   PathHistory::kCheckerAccepted),
+                raw.size());
+      const SimplifyOutcome out = simplify_path(space, checker, raw, s, fine, trial, true);
+      ASSERT_TRUE(out.valid);
+      for (std::size_t e = 0; e + 1 < out.path.size(); ++e) {
+        const ConfigView a = out.path[e], b = out.path[e + 1];
+        const double dx = b[0] - a[0], dy = b[1] - a[1], len = std::hypot(dx, dy);
+        std::vector<double> ts;
+        for (const auto& q : checker.checked) {
+          const double t = len > 0 ? ((q[0] - a[0]) * dx + (q[1] - a[1]) * dy) / (len * len) : 0;
+          if (t < -1e-9 || t > 1 + 1e-9) continue;
+          if (std::hypot(a[0] + t * dx - q[0], a[1] + t * dy - q[1]) > 1e-9) continue;
+          ts.push_back(std::clamp(t, 0.0, 1.0));
+        }
+        std::sort(ts.begin(), ts.end());
+        ASSERT_FALSE(ts.empty()) << variant << " " << trial << " " << e;
+        EXPECT_LE(ts.front() * len, 1e-9) << variant << " " << trial << " " << e;
+        EXPECT_GE(ts.back() * len, len - 1e-9) << variant << " " << trial << " " << e;
+        double gap = 0.0;
+        for (std::size_t k = 1; k < ts.size(); ++k) gap = std::max(gap, (ts[k] - ts[k - 1]) * len);
+        EXPECT_LE(gap, fine + 1e-9) << "variant " << variant << " trial " << trial << " edge " << e;
+      }
+    }
+  }
+}
+
 // A coarse checker (resolution 0.05) steps over a wall 0.02 thick: shortcuts it accepts cross
 // the wall, the fine re-validation (0.0125) catches them, and the redo with fine-checked edges
 // returns a path that an exact oracle finds clear of the wall shrunk by 0.0125 / 2.

@@ -253,14 +253,15 @@ SimplifyOutcome simplify_path(const S& space, C& checker, const Path& raw,
                               std::uint64_t seed, bool raw_fine_valid = false) {
   SimplifyOutcome out;
   std::vector<double> scratch(raw.nq());
-  // Every edge of p at the fine resolution, or (`kept`: p[i]'s index in raw, or empty when
-  // waypoints moved) only those that are not raw's own when the caller validated raw already.
-  // Then every waypoint is known valid (raw's, or smoothing's, which passed is_valid) and every
-  // other edge passed is_motion_valid before it was kept: the fine check adds only the states
-  // between the checker's own (PathHistory::kCheckerAccepted).
-  const PathHistory history =
+  // Every edge of p at the fine resolution, or (`kept`: p[i]'s position on raw, or empty when
+  // waypoints moved) only those that are not pieces of raw's edges when the caller validated raw
+  // already. Without smoothing every waypoint is then known valid (raw's, or a partial
+  // shortcut's, which passed is_valid) and every other edge passed is_motion_valid before it
+  // was kept: the fine check adds only the states between the checker's own
+  // (PathHistory::kCheckerAccepted).
+  const PathHistory accepted =
       raw_fine_valid ? PathHistory::kCheckerAccepted : PathHistory::kUnchecked;
-  auto fine_valid = [&](const Path& p, const std::vector<double>& kept) {
+  auto fine_valid = [&](const Path& p, const std::vector<double>& kept, PathHistory history) {
     const auto is_raw_edge = [&](std::size_t i) {
       return raw_fine_valid && kept.size() == p.size() &&
              internal::within_raw_edge(kept[i], kept[i + 1]);
@@ -268,19 +269,26 @@ SimplifyOutcome simplify_path(const S& space, C& checker, const Path& raw,
     return first_invalid_edge(space, checker, p, fine_resolution, ConfigSpan(scratch), is_raw_edge,
                               history) == p.size();
   };
+  // Smoothing's subdivision points that it did not move were never checked, nor were the
+  // pieces of the edges they split: a smoothed result is re-validated state by state.
+  bool smoothed = false;
+  auto result_valid = [&](const Path& p, const std::vector<double>& kept) {
+    return fine_valid(p, kept, smoothed ? PathHistory::kUnchecked : accepted);
+  };
   const std::vector<double> none;
   std::vector<double> raw_pos(raw.size()), pos;
   for (std::size_t i = 0; i < raw_pos.size(); ++i) raw_pos[i] = static_cast<double>(i);
   if (raw.size() <= 2 ||
       (!settings.shortcut && settings.partial_shortcut_attempts == 0 && !settings.smooth)) {
     out.path = raw;
-    out.valid = fine_valid(out.path, raw_pos);
+    out.valid = fine_valid(out.path, raw_pos, accepted);
     return out;
   }
   // Leaves in `pos` where each waypoint of the result lies on raw (empty once smoothing moved
   // waypoints).
   auto run = [&](auto&& edge_valid) {
     Path p = raw;
+    smoothed = false;
     Rng rng(seed);  // the redo replays the same draws
     pos = raw_pos;
     const auto state_valid = [&](ConfigView q) { return checker.is_valid(q); };
@@ -297,11 +305,12 @@ SimplifyOutcome simplify_path(const S& space, C& checker, const Path& raw,
       if (settings.shortcut)
         internal::shortcut_path(p, settings.shortcut_attempts, rng, edge_valid, moved);
       pos.clear();
+      smoothed = true;
     }
     return p;
   };
   out.path = run([&](ConfigView a, ConfigView b) { return checker.is_motion_valid(a, b); });
-  out.valid = fine_valid(out.path, pos);
+  out.valid = result_valid(out.path, pos);
   if (!out.valid) {
     out.used_fine_fallback = true;
     Path two(static_cast<int>(raw.nq()));
@@ -310,12 +319,12 @@ SimplifyOutcome simplify_path(const S& space, C& checker, const Path& raw,
       two.clear();
       two.push_back(a);
       two.push_back(b);
-      return fine_valid(two, none);  // a candidate edge: never raw's own
+      return fine_valid(two, none, accepted);  // a candidate edge: never raw's own
     });
-    out.valid = fine_valid(out.path, pos);
+    out.valid = result_valid(out.path, pos);
     if (!out.valid) {
       out.path = raw;
-      out.valid = fine_valid(out.path, raw_pos);
+      out.valid = fine_valid(out.path, raw_pos, accepted);
     }
   }
   return out;
