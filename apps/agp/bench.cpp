@@ -224,13 +224,7 @@ void add_bench_command(CLI::App& app, Runner& run, const std::string& command_li
                   "Seconds per task (thesis: 5); 0: none, --max-iterations ends each task");
   sub->add_option("--max-iterations", o->max_iterations, "Iteration budget per task (0: none)");
   sub->add_option("--range", o->range, "Extension step in the configuration-space metric");
-  sub->add_flag("--smooth", o->smooth,
-                "rrtconnect, agp: smooth the paths after shortcutting (the OMPL peers always "
-                "run OMPL's PathSimplifier)");
-  sub->add_option("--partial-shortcuts", o->partial_shortcuts,
-                  "rrtconnect, agp: partial shortcuts tried after the vertex shortcutting "
-                  "(default 0; 100 gives paths about as short as OMPL's PathSimplifier)")
-      ->check(unsigned_whole());
+  add_post_processing_options(sub, o->smooth, o->partial_shortcuts);
   std::string help = "Comma-separated planners:";
   for (const auto& p : known_planners()) help += " " + p;
   sub->add_option("--planners", o->planners, help);

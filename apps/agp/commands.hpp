@@ -46,6 +46,18 @@ inline void check_time_limit_for(const std::string& planner, double time_limit_s
              planner << " stops on time only: it needs --time-limit > 0, got " << time_limit_s);
 }
 
+// The post-processing options of plan and bench (one definition, so their help agrees).
+inline void add_post_processing_options(CLI::App* sub, bool& smooth,
+                                        std::uint64_t& partial_shortcuts) {
+  sub->add_flag("--smooth", smooth,
+                "rrtconnect, agp: smooth the path after shortcutting (the OMPL peers always run "
+                "OMPL's PathSimplifier)");
+  sub->add_option("--partial-shortcuts", partial_shortcuts,
+                  "rrtconnect, agp: partial shortcuts tried after the vertex shortcutting "
+                  "(default 0; 100 gives paths about as short as OMPL's PathSimplifier)")
+      ->check(unsigned_whole());
+}
+
 // --smooth and --partial-shortcuts set our planners' post-processing; the OMPL peers always run
 // OMPL's PathSimplifier, so a run whose planners are all OMPL's would ignore them: refused.
 inline void check_post_processing_for(const std::vector<std::string>& planners, bool smooth,

@@ -173,13 +173,7 @@ void add_plan_command(CLI::App& app, Runner& run) {
                   "Seconds; 0: none, --max-iterations ends the search");
   sub->add_option("--max-iterations", o->max_iterations, "Iteration budget (0: none)");
   sub->add_option("--range", o->range, "Extension step in the configuration-space metric");
-  sub->add_flag("--smooth", o->smooth,
-                "rrtconnect, agp: smooth the path after shortcutting (the OMPL peers always run "
-                "OMPL's PathSimplifier)");
-  sub->add_option("--partial-shortcuts", o->partial_shortcuts,
-                  "rrtconnect, agp: partial shortcuts tried after the vertex shortcutting "
-                  "(default 0; 100 gives paths about as short as OMPL's PathSimplifier)")
-      ->check(unsigned_whole());
+  add_post_processing_options(sub, o->smooth, o->partial_shortcuts);
   sub->add_option("--out", o->out, "Path file to write (default: standard output)");
   sub->callback([&run, o] { run = [o] { return run_plan(*o); }; });
 }
