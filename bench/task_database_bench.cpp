@@ -17,8 +17,8 @@
 //   uniform  configurations uniform within the limits, obstacles anywhere within 0.6 m of the
 //            shoulder: no structure at all, the worst case for any index.
 // Queries come from the same distribution as the tasks (fresh draws). Counters: scanned = tasks
-// whose lower bound was computed, nodes = kd-tree nodes opened, evaluated = tasks whose exact
-// metric was computed, found = fraction of queries with an example within max_distance.
+// whose lower bound was computed, nodes = wide nodes and leaves opened, evaluated = tasks whose
+// exact metric was computed, found = fraction of queries with an example within max_distance.
 
 #include <benchmark/benchmark.h>
 

@@ -33,56 +33,12 @@ namespace {
 using task_index_detail::kBoundRelativeSlack;  // 1e-9
 constexpr double kBoundAbsoluteSlack = 1e-6;
 
-// Four floats (GCC/Clang vector extensions, as src/collision/simd.hpp; SSE2 on the x86-64
-// baseline): the node bounds below take 4 coordinates, or a query obstacle's gaps to the 4
-// boxes of a frame, in one go.
-using F4 = float __attribute__((vector_size(16)));
-inline F4 max4(F4 a, F4 b) {
-  return a > b ? a : b;
-}
-inline F4 load4(const float* p) {
-  F4 v;
-  std::memcpy(&v, p, sizeof(v));
-  return v;
-}
-inline float sum4(F4 v) {
-  return (v[0] + v[1]) + (v[2] + v[3]);
-}
-
 // Squared distance of z to the point p over n coordinates.
 inline double point_gap2(const double* p, const double* z, std::size_t n) {
   double sum = 0.0;
   for (std::size_t k = 0; k < n; ++k) {
     const double d = z[k] - p[k];
     sum += d * d;
-  }
-  return sum;
-}
-
-// Squared distance of an embedded configuration z to the box [lo, hi], 4 coordinates at a
-// time: `plain` coordinates, then `balls` quaternion blocks of 4, each of which may stand for
-// its rotation with either sign, so a block takes the smaller of the gaps of z and -z
-// (min(|z - x|, |z + x|) is the chord of the closer sign). The node bound of every search step.
-inline float config_box_gap2_f4(const float* lo, const float* hi, const float* z, std::size_t plain,
-                                std::size_t balls) {
-  const F4 zero = {0.0f, 0.0f, 0.0f, 0.0f};
-  F4 acc = zero;
-  std::size_t k = 0;
-  for (; k + 4 <= plain; k += 4) {
-    const F4 q = load4(z + k);
-    const F4 g = max4(max4(load4(lo + k) - q, q - load4(hi + k)), zero);
-    acc += g * g;
-  }
-  float sum = sum4(acc);
-  for (; k < plain; ++k) {
-    const float g = std::max(std::max(lo[k] - z[k], z[k] - hi[k]), 0.0f);
-    sum += g * g;
-  }
-  for (std::size_t b = 0; b < balls; ++b, k += 4) {
-    const F4 q = load4(z + k), l = load4(lo + k), h = load4(hi + k);
-    const F4 pos = max4(max4(l - q, q - h), zero);
-    const F4 neg = max4(max4(l + q, -q - h), zero);
-    sum += std::min(sum4(pos * pos), sum4(neg * neg));
   }
   return sum;
 }
@@ -151,39 +107,6 @@ void extend_boxes(const std::vector<LocalObstacle>& list, Boxes& b, int max_boxe
       b.hi[k][i] = std::max(b.hi[k][i], o.p_FO[k]);
     }
   }
-}
-
-// Lower bound of obstacle_term(query, E, missing) over every example obstacle set E summarised
-// by one frame's boxes (`lo`, `hi`: [3][kBoxes] floats; unused boxes empty, lo = +inf,
-// hi = -inf: infinitely far from every point) and `flags` (Node::obstacle_flags): a query
-// obstacle is at least as far from the closest member of E as from the closest box covering
-// E; a task with an empty frame costs exactly `missing` per query obstacle. The float sum is
-// slackened by `rslack` (relative) and `slack` (per obstacle) to stay below the exact term.
-template <int kBoxes>
-double obstacle_bound(const float* lo, const float* hi, std::uint8_t flags, const float* query_xyz,
-                      std::size_t count, double missing, double rslack, double slack) {
-  static_assert(kBoxes == 4, "one F4 per coordinate");
-  if (count == 0) return 0.0;
-  double bound = std::numeric_limits<double>::infinity();
-  if (flags & 1u) bound = missing * static_cast<double>(count);
-  if (flags & 2u) {
-    const F4 l[3] = {load4(lo), load4(lo + 4), load4(lo + 8)};
-    const F4 h[3] = {load4(hi), load4(hi + 4), load4(hi + 8)};
-    const F4 zero = {0.0f, 0.0f, 0.0f, 0.0f};
-    float sum = 0.0f;
-    for (std::size_t i = 0; i < count; ++i) {
-      const float* v = query_xyz + 3 * i;
-      F4 g2 = zero;
-      for (int k = 0; k < 3; ++k) {
-        const F4 g = max4(max4(l[k] - v[k], v[k] - h[k]), zero);
-        g2 += g * g;
-      }
-      sum += std::sqrt(std::min(std::min(g2[0], g2[1]), std::min(g2[2], g2[3])));
-    }
-    bound = std::min(
-        bound, static_cast<double>(sum) * (1.0 - rslack) - slack * static_cast<double>(count));
-  }
-  return bound;
 }
 
 // Features the tree may also split on (never used in a bound): the centroid of the obstacles
@@ -299,6 +222,8 @@ void TaskIndex::clear() {
   nodes_.clear();
   node_box_f_.clear();
   node_obstacle_f_.clear();
+  wide_.clear();
+  wide_f_.clear();
   point_f_.clear();
   max_abs_ = 0.0;
   max_obstacle_abs_ = 0.0;
@@ -322,6 +247,8 @@ void TaskIndex::rebuild() {
   nodes_.clear();
   node_box_f_.clear();
   node_obstacle_f_.clear();
+  wide_.clear();
+  wide_f_.clear();
   tree_.clear();
   tail_.clear();
   point_f_.clear();
@@ -359,6 +286,13 @@ void TaskIndex::rebuild() {
         block[k * len + i] = static_cast<float>(x);
       }
   }
+  // The search's tree, then the binary one is no longer needed.
+  wide_.reserve(nodes_.size() / 4 + 1);
+  wide_f_.reserve(wide_.capacity() * kWide * wide_fields());
+  collapse(0);
+  std::vector<Node>().swap(nodes_);
+  std::vector<float>().swap(node_box_f_);
+  std::vector<float>().swap(node_obstacle_f_);
 }
 
 // The query as the search sees it: its embedding z (2m), configurations and obstacles (flat).
@@ -374,6 +308,7 @@ struct TaskIndex::Query {
   double obstacle_slack;        // its absolute slack per query obstacle
   std::size_t num_init, num_goal;
   const TaskComparisonSettings* settings;
+  task_index_detail::NodeQuery node;  // for the node scan
 };
 
 // The k closest tasks found so far, closest first, and the search's statistics.
@@ -480,35 +415,108 @@ void TaskIndex::build_node(int id, std::vector<std::uint32_t>& order,
   build_node(left + 1, order, points, features, mid, end, depth + 1);
 }
 
-// Lower bounds of dist(T, T') over the tasks T' under `node`, from its float record: of its
-// configuration part (slackened as the leaf scan's float bound, and by the absolute slack) and
-// of its obstacle part (weighted by h2).
-double TaskIndex::node_config_bound(int node, const Query& q) const {
-  const std::size_t dim = 2 * static_cast<std::size_t>(m_);
-  const float* lo = node_box_f_.data() + static_cast<std::size_t>(node) * 2 * dim;
-  const float* hi = lo + dim;
-  const auto mm = static_cast<std::size_t>(m_);
-  const auto plain = static_cast<std::size_t>(plain_), balls = static_cast<std::size_t>(balls_);
-  const float g0 = config_box_gap2_f4(lo, hi, q.z_f, plain, balls);
-  const float g1 = config_box_gap2_f4(lo + mm, hi + mm, q.z_f + mm, plain, balls);
-  const double sum = std::sqrt(static_cast<double>(g0)) + std::sqrt(static_cast<double>(g1));
-  return q.settings->h1 *
-         (sum * (1.0 - q.float_rslack) - 2.0 * q.float_slack - 2.0 * kBoundAbsoluteSlack);
+std::int32_t TaskIndex::collapse(int node) {
+  // The lanes: the node's children, then repeatedly the inner lane with the most tasks
+  // replaced by its two children, until kWide lanes or only leaves (a leaf root: one lane).
+  std::vector<int> lanes;
+  const Node& n = nodes_[static_cast<std::size_t>(node)];
+  if (n.left < 0)
+    lanes.push_back(node);
+  else
+    lanes = {n.left, n.left + 1};
+  while (lanes.size() < kWide) {
+    std::size_t open = lanes.size();
+    std::uint32_t most = 0;
+    for (std::size_t i = 0; i < lanes.size(); ++i) {
+      const Node& c = nodes_[static_cast<std::size_t>(lanes[i])];
+      if (c.left >= 0 && c.end - c.begin > most) {
+        most = c.end - c.begin;
+        open = i;
+      }
+    }
+    if (open == lanes.size()) break;
+    const int left = nodes_[static_cast<std::size_t>(lanes[open])].left;
+    lanes[open] = left;
+    lanes.insert(lanes.begin() + static_cast<std::ptrdiff_t>(open) + 1, left + 1);
+  }
+  const auto w = static_cast<std::int32_t>(wide_.size());
+  wide_.emplace_back();
+  const std::size_t fields = wide_fields(), box = 4 * static_cast<std::size_t>(m_);
+  const std::size_t dim = box / 2, half = kObstacleFloats / 2;
+  wide_f_.resize(wide_.size() * kWide * fields);
+  float* f = wide_f_.data() + static_cast<std::size_t>(w) * kWide * fields;
+  for (std::size_t i = 0; i < kWide; ++i) {
+    WideNode& wn = wide_[static_cast<std::size_t>(w)];
+    if (i >= lanes.size()) {  // empty boxes: infinitely far from every query
+      wn.child[i] = kNoChild;
+      wn.begin[i] = wn.end[i] = 0;
+      wn.obstacle_flags[0][i] = wn.obstacle_flags[1][i] = 0;
+      for (std::size_t k = 0; k < fields; ++k) {
+        const bool lo = k < box ? k < dim : (k - box) % kObstacleFloats < half;
+        f[k * kWide + i] =
+            lo ? std::numeric_limits<float>::infinity() : -std::numeric_limits<float>::infinity();
+      }
+      continue;
+    }
+    const auto b = static_cast<std::size_t>(lanes[i]);
+    const Node& c = nodes_[b];
+    wn.child[i] = kLeafChild;
+    wn.begin[i] = c.begin;
+    wn.end[i] = c.end;
+    wn.obstacle_flags[0][i] = c.obstacle_flags[0];
+    wn.obstacle_flags[1][i] = c.obstacle_flags[1];
+    for (std::size_t k = 0; k < box; ++k) f[k * kWide + i] = node_box_f_[b * box + k];
+    for (std::size_t k = 0; k < 2 * kObstacleFloats; ++k)
+      f[(box + k) * kWide + i] = node_obstacle_f_[b * 2 * kObstacleFloats + k];
+  }
+  for (std::size_t i = 0; i < lanes.size(); ++i)
+    if (nodes_[static_cast<std::size_t>(lanes[i])].left >= 0) {
+      const std::int32_t child = collapse(lanes[i]);
+      wide_[static_cast<std::size_t>(w)].child[i] = child;  // after: collapse grows wide_
+    }
+  return w;
 }
 
-double TaskIndex::node_obstacle_bound(int node, const Query& q) const {
+// The configuration part per lane: squared gaps and their roots in float (the node scan,
+// task_leaf_scan.cpp), the rest in double. The roots and their sum are three more float
+// roundings (below 3 2^-24 relative), hence the further 2^-21 of relative slack.
+void TaskIndex::wide_config_bounds(std::size_t w, const Query& q, double* config) const {
+  float root[kWide];
+  task_index_detail::node_config_roots(leaf_isa_, q.node,
+                                       wide_f_.data() + w * kWide * wide_fields(), root);
+  const double h1 = q.settings->h1;
+  const double rslack = 1.0 - q.float_rslack - 0x1p-21;
+  for (std::size_t i = 0; i < kWide; ++i)
+    config[i] = h1 * (static_cast<double>(root[i]) * rslack - 2.0 * q.float_slack -
+                      2.0 * kBoundAbsoluteSlack);
+}
+
+// The obstacle part per lane: per frame, a query obstacle is at least as far from the closest
+// obstacle of a task under the lane as from the closest box covering them; a task with an
+// empty frame costs exactly missing_obstacle_cost per query obstacle. The float sums of the
+// node scan are slackened by obstacle_rslack (relative) and obstacle_slack (per obstacle).
+void TaskIndex::wide_obstacle_bounds(std::size_t w, const Query& q, double* obstacle) const {
   const TaskComparisonSettings& s = *q.settings;
-  if (s.h2 == 0.0) return 0.0;
-  const Node& n = nodes_[static_cast<std::size_t>(node)];
-  const float* r = node_obstacle_f_.data() + static_cast<std::size_t>(node) * 2 * kObstacleFloats;
-  constexpr std::size_t kHalf = kObstacleFloats / 2;
-  return s.h2 * (obstacle_bound<kBoxesPerFrame>(r, r + kHalf, n.obstacle_flags[0], q.obstacles_f,
-                                                q.num_init, s.missing_obstacle_cost,
-                                                q.obstacle_rslack, q.obstacle_slack) +
-                 obstacle_bound<kBoxesPerFrame>(r + kObstacleFloats, r + kObstacleFloats + kHalf,
-                                                n.obstacle_flags[1], q.obstacles_f + 3 * q.num_init,
-                                                q.num_goal, s.missing_obstacle_cost,
-                                                q.obstacle_rslack, q.obstacle_slack));
+  std::fill_n(obstacle, kWide, 0.0);
+  if (s.h2 == 0.0) return;
+  float root[2][kWide];
+  task_index_detail::node_obstacle_roots(leaf_isa_, q.node,
+                                         wide_f_.data() + w * kWide * wide_fields(), root);
+  const WideNode& node = wide_[w];
+  for (std::size_t frame = 0; frame < 2; ++frame) {
+    const std::size_t count = q.node.num_obstacles[frame];
+    if (count == 0) continue;
+    for (std::size_t i = 0; i < kWide; ++i) {
+      const std::uint8_t flags = node.obstacle_flags[frame][i];
+      double bound = std::numeric_limits<double>::infinity();
+      if (flags & 1u) bound = s.missing_obstacle_cost * static_cast<double>(count);
+      if (flags & 2u)
+        bound = std::min(bound, static_cast<double>(root[frame][i]) * (1.0 - q.obstacle_rslack) -
+                                    q.obstacle_slack * static_cast<double>(count));
+      obstacle[i] += bound;
+    }
+  }
+  for (std::size_t i = 0; i < kWide; ++i) obstacle[i] *= s.h2;
 }
 
 void TaskIndex::scan(const Slots& slots, std::size_t slot, const Query& q, Nearest& best,
@@ -662,63 +670,78 @@ std::size_t TaskIndex::search(ConfigView c_init, ConfigView c_goal, const LocalO
       obstacle_abs = std::max(obstacle_abs, std::abs(work[j]));
     const double obstacle_slack = std::sqrt(3.0) * obstacle_abs * 0x1p-21 + 1e-9;
     const double obstacle_rslack = static_cast<double>(num_obstacles + 8) * 0x1p-22 + 1e-6;
-    const Query q{work.data(),     work_f.data(),  float_slack,           float_rslack,
-                  c_init,          c_goal,         work.data() + dim,     work_f.data() + dim,
-                  obstacle_rslack, obstacle_slack, obstacles.init.size(), obstacles.goal.size(),
-                  &settings};
+    const Query q{work.data(),
+                  work_f.data(),
+                  float_slack,
+                  float_rslack,
+                  c_init,
+                  c_goal,
+                  work.data() + dim,
+                  work_f.data() + dim,
+                  obstacle_rslack,
+                  obstacle_slack,
+                  obstacles.init.size(),
+                  obstacles.goal.size(),
+                  &settings,
+                  task_index_detail::NodeQuery{work_f.data(),
+                                               static_cast<std::size_t>(plain_),
+                                               static_cast<std::size_t>(balls_),
+                                               static_cast<std::size_t>(m_),
+                                               work_f.data() + dim,
+                                               {obstacles.init.size(), obstacles.goal.size()}}};
 
     // Unindexed tasks first (the most recent ones), then the tree.
     for (std::size_t i = 0; i < tail_.size(); ++i)
       scan(tail_, i, q, best, std::numeric_limits<double>::quiet_NaN());
-    if (!nodes_.empty()) {
-      // Depth first, the child of smaller bound first, from a stack of the nodes still to
-      // open. Best-first (a heap) opened up to 10 % fewer nodes but was up to twice as slow: a
-      // heap costs a sift per node, and jumping between subtrees defeats the caches and the
-      // prefetcher, while depth first walks the sibling-adjacent records and leaf-ordered
-      // blocks in order. The answer does not depend on the order: every prune compares a lower
+    if (!wide_.empty()) {
+      // Depth first, the lanes of smaller bound first, from a stack of the nodes and leaves
+      // still to open. The answer does not depend on the order: every prune compares a lower
       // bound with the k-th best so far, strictly, so a task tying it is still scanned.
-      //
-      // A node enters the stack with the bound of its configuration part (at least its
-      // parent's full bound); the obstacle part, costlier, is added when it comes out (ordering
-      // the children by their full bounds was slower).
+      // Best-first (a heap) opened up to 10 % fewer binary nodes but was up to twice as slow
+      // (a sift per node, jumps between subtrees that defeat the caches).
       struct Entry {
-        double bound;   // slackened lower bound of every task under the node
-        double config;  // node_config_bound
-        int node;
+        double bound;     // slackened lower bound of every task under it
+        double obstacle;  // its obstacle part (a leaf's scan prunes with it)
+        std::int32_t child;
+        std::uint32_t begin, end;
       };
-      // One pending sibling per level, plus the two children of the node being expanded.
-      Entry stack[kMaxDepth + 2];
+      // Up to kWide - 1 pending lanes per level of the binary tree, plus the last node's.
+      Entry stack[kWide * (kMaxDepth + 2)];
       std::size_t top = 0;
-      const auto push = [&](const Entry& c) {
-        // Its obstacle boxes are read when it comes out.
-        const float* r =
-            node_obstacle_f_.data() + static_cast<std::size_t>(c.node) * 2 * kObstacleFloats;
-        for (std::size_t f = 0; f < 2 * kObstacleFloats; f += 16) __builtin_prefetch(r + f);
-        __builtin_prefetch(r + 2 * kObstacleFloats - 1);
-        stack[top++] = c;
-      };
-      const auto child = [&](int node, double parent_bound) {
-        const double config = node_config_bound(node, q);
-        return Entry{std::max(parent_bound, config * (1.0 - kBoundRelativeSlack)), config, node};
-      };
-      push(child(0, -std::numeric_limits<double>::infinity()));
+      stack[top++] = Entry{-std::numeric_limits<double>::infinity(), 0.0, 0, 0, 0};
+      double config[kWide], obstacle[kWide];
       while (top > 0) {
         const Entry e = stack[--top];
         if (e.bound > best.bound()) continue;
-        const double obstacle_part = node_obstacle_bound(e.node, q);
-        const double bound =
-            std::max(e.bound, (e.config + obstacle_part) * (1.0 - kBoundRelativeSlack));
-        if (bound > best.bound()) continue;
         ++best.visited_nodes;
-        const Node& node = nodes_[static_cast<std::size_t>(e.node)];
-        if (node.left < 0) {
-          scan_leaf(node.begin, node.end, obstacle_part, q, best);
+        if (e.child == kLeafChild) {
+          scan_leaf(e.begin, e.end, e.obstacle, q, best);
           continue;
         }
-        Entry near = child(node.left, bound), far = child(node.left + 1, bound);
-        if (far.bound < near.bound) std::swap(near, far);
-        if (far.bound <= best.bound()) push(far);
-        if (near.bound <= best.bound()) push(near);
+        const auto w = static_cast<std::size_t>(e.child);
+        const WideNode& node = wide_[w];
+        // The configuration parts first: the obstacle parts, costlier, only when some lane
+        // survives them.
+        wide_config_bounds(w, q, config);
+        bool any = false;
+        for (std::size_t i = 0; i < kWide; ++i)
+          any |= node.child[i] != kNoChild &&
+                 std::max(e.bound, config[i] * (1.0 - kBoundRelativeSlack)) <= best.bound();
+        if (!any) continue;
+        wide_obstacle_bounds(w, q, obstacle);
+        Entry open[kWide];
+        std::size_t n = 0;
+        for (std::size_t i = 0; i < kWide; ++i) {
+          if (node.child[i] == kNoChild) continue;
+          const double b =
+              std::max(e.bound, (config[i] + obstacle[i]) * (1.0 - kBoundRelativeSlack));
+          if (b > best.bound()) continue;
+          // Insertion by decreasing bound, so the closest lane is pushed last, opened first.
+          std::size_t pos = n++;
+          for (; pos > 0 && open[pos - 1].bound < b; --pos) open[pos] = open[pos - 1];
+          open[pos] = Entry{b, obstacle[i], node.child[i], node.begin[i], node.end[i]};
+        }
+        for (std::size_t i = 0; i < n; ++i) stack[top++] = open[i];
       }
     }
   }

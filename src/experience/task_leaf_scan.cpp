@@ -1,14 +1,22 @@
-// The leaf scan of TaskIndex::search (task_database.hpp, task_index_detail): the float
-// configuration bound of up to kMaxLeafChunk tasks of a leaf block, and which of them pass. One
-// body, compiled twice: for the x86-64 baseline (SSE2) and under a target attribute for AVX2,
-// chosen once at run time. -ffp-contract=off on this file (CMakeLists.txt) keeps both builds to
-// the same IEEE operations in the same order (the loops vectorise over tasks, never over
-// coordinates), so they return the same tasks with the same bounds; -fno-math-errno lets the
-// square roots (of sums of squares, never negative) vectorise.
+// The two scans of TaskIndex::search (task_database.hpp, task_index_detail): the leaf scan (the
+// float configuration bound of up to kMaxLeafChunk tasks of a leaf block, and which of them
+// pass) and the node scan (the float bounds of the kNodeLanes children of a wide node). One
+// body each, compiled twice: for the x86-64 baseline (SSE2) and under a target attribute for
+// AVX2, chosen once at run time. -ffp-contract=off on this file (CMakeLists.txt) keeps both
+// builds to the same IEEE operations in the same order (vectors run over tasks or lanes, never
+// over coordinates), so they return the same tasks with the same bounds; -fno-math-errno lets
+// the square roots (of sums of squares, never negative) vectorise.
+//
+// The leaf scan tests 8 tasks at a time in float against a threshold with margins
+// (reject_above) and computes the exact double bound of the old formula only for the few that
+// pass it: the same tasks with the same bounds as the double test of every task, for a tenth
+// of the double arithmetic.
 
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <cstring>
+#include <limits>
 
 #include "agp/core/error.hpp"
 #include "agp/experience/task_database.hpp"
@@ -16,52 +24,218 @@
 namespace agp::task_index_detail {
 namespace {
 
+// Eight tasks at a time (GCC/Clang vector extensions: one AVX register, or two SSE2 ones on
+// the baseline), every coordinate of a group summed in registers in the order the scalar
+// formula gives: the same IEEE operations whatever the instruction set.
+using F8 = float __attribute__((vector_size(32)));
+constexpr std::size_t kGroup = 8;
+
+// (An out parameter: returning a 32-byte vector from a function built for the baseline would
+// change the ABI, which GCC rightly warns about.)
+template <class V>
+[[gnu::always_inline]] inline void load(V& v, const float* p) {
+  std::memcpy(&v, p, sizeof(v));
+}
+
+// Squared embedding gap of one half (0: c_init, 1: c_goal) to the query, of the task
+// (V = float) or the 8 tasks (V = F8) whose coordinate k is at p[k stride (+ i)]: the plain
+// coordinates, then each ball block with the closer sign. One body for both, so a task's gaps
+// do not depend on how it was grouped.
+template <class V>
+[[gnu::always_inline]] inline void half_gap2(const LeafQuery& q, const float* p, std::size_t stride,
+                                             std::size_t half, V& gap2) {
+  V a = {};
+  const std::size_t k0 = half * q.m;
+  for (std::size_t k = k0; k < k0 + q.plain; ++k) {
+    V x;
+    load(x, p + k * stride);
+    const V d = q.z[k] - x;
+    a += d * d;
+  }
+  for (std::size_t ball = 0; ball < q.balls; ++ball) {
+    V pos = {}, neg = {};
+    const std::size_t kb = k0 + q.plain + 4 * ball;
+    for (std::size_t k = kb; k < kb + 4; ++k) {
+      V x;
+      load(x, p + k * stride);
+      const V d = q.z[k] - x, e = q.z[k] + x;
+      pos += d * d;
+      neg += e * e;
+    }
+    a += neg < pos ? neg : pos;
+  }
+  gap2 = a;
+}
+
+// v = sqrt(v) per lane (one vector square root under AVX; IEEE either way).
+[[gnu::always_inline]] inline void sqrt8(F8& v) {
+  for (std::size_t i = 0; i < kGroup; ++i) v[i] = std::sqrt(v[i]);
+}
+
+// The float value of |g_init| + |g_goal| above which a task surely fails the exact test of
+// candidates() (+inf: no such value is safe to use). The exact test, as a function of the
+// double sum S of the roots, only grows with S (every rounding is monotone, h1 and the factors
+// are positive): s0 is its root with margins (1e-4 relative, 1e-9 of the magnitudes involved)
+// far above the double roundings of both the root and the test; a float sum exceeds the
+// double one by less than 2^-22 relative (three float roundings), hence the 2^-20.
+float reject_above(const LeafQuery& q) {
+  constexpr float kNever = std::numeric_limits<float>::infinity();
+  constexpr double kInvRel = 1.0 / (1.0 - kBoundRelativeSlack);
+  if (!(q.h1 > 0.0) || !(q.one_minus_rslack > 0.0)) return kNever;
+  const double inv = 1.0 / (q.h1 * q.one_minus_rslack);  // one division per leaf
+  const double root = (q.limit * kInvRel - q.obstacle_bound + q.two_slack * q.h1) * inv;
+  const double scale =
+      (std::abs(q.limit) + std::abs(q.obstacle_bound) + std::abs(q.two_slack) * q.h1) * inv;
+  const double s0 = root + 1e-4 * std::abs(root) + 1e-9 * scale;
+  if (!(s0 < std::numeric_limits<double>::infinity()) || s0 != s0) return kNever;
+  if (s0 <= 0.0) return 0.0f;  // only tasks at distance 0 can pass: the exact test decides
+  const double t = s0 * (1.0 + 0x1p-19);  // >= s0 / (1 - 2^-20)
+  const float f = static_cast<float>(t);
+  return static_cast<double>(f) < t ? std::nextafter(f, kNever) : f;
+}
+
+// The exact test, in double, of a task the float root did not reject.
+[[gnu::always_inline]] inline void consider(const LeafQuery& q, std::size_t t, float g_init,
+                                            float g_goal, std::uint32_t* index, double* bound,
+                                            std::size_t& count) {
+  const double b =
+      q.h1 * ((std::sqrt(static_cast<double>(g_init)) + std::sqrt(static_cast<double>(g_goal))) *
+                  q.one_minus_rslack -
+              q.two_slack);
+  if ((b + q.obstacle_bound) * (1.0 - kBoundRelativeSlack) > q.limit) return;
+  index[count] = static_cast<std::uint32_t>(t);
+  bound[count] = b;
+  ++count;
+}
+
+// Lanes i >= from of v <= x, as bits.
+[[gnu::always_inline]] inline unsigned lanes_at_most(const F8& v, float x, std::size_t from) {
+  unsigned bits = 0;
+  for (std::size_t i = 0; i < kGroup; ++i) bits |= (v[i] <= x ? 1u : 0u) << i;
+  return bits & (0xffu << from);
+}
+
+// The 8 tasks from `base`, those from base + from on. The init half first: a lane whose root
+// alone exceeds the threshold fails (the float sum of two roots is at least either), and when
+// every lane does, the goal half is never read.
+[[gnu::always_inline]] inline void group(const LeafQuery& q, const float* block, std::size_t stride,
+                                         std::size_t base, std::size_t from, float reject,
+                                         std::uint32_t* index, double* bound, std::size_t& count) {
+  F8 gap2[2], root[2];
+  half_gap2(q, block + base, stride, 0, gap2[0]);
+  root[0] = gap2[0];
+  sqrt8(root[0]);
+  if (lanes_at_most(root[0], reject, from) == 0) return;
+  half_gap2(q, block + base, stride, 1, gap2[1]);
+  root[1] = gap2[1];
+  sqrt8(root[1]);
+  const F8 sum = root[0] + root[1];
+  for (unsigned keep = lanes_at_most(sum, reject, from); keep != 0; keep &= keep - 1) {
+    const auto i = static_cast<std::size_t>(__builtin_ctz(keep));  // rare
+    consider(q, base + i, gap2[0][i], gap2[1][i], index, bound, count);
+  }
+}
+
 [[gnu::always_inline]] inline std::size_t candidates(const LeafQuery& q, const float* block,
                                                      std::size_t stride, std::size_t len,
                                                      std::uint32_t* index, double* bound) {
-  float gap2[2][kMaxLeafChunk], pos[kMaxLeafChunk], neg[kMaxLeafChunk];
-  double b[kMaxLeafChunk];
-  for (std::size_t half = 0; half < 2; ++half) {
-    float* a = gap2[half];
-    for (std::size_t t = 0; t < len; ++t) a[t] = 0.0f;
-    const std::size_t k0 = half * q.m;
-    for (std::size_t k = k0; k < k0 + q.plain; ++k) {
-      const float* p = block + k * stride;
-      const float z = q.z[k];
-      for (std::size_t t = 0; t < len; ++t) {
-        const float d = z - p[t];
-        a[t] += d * d;
-      }
-    }
-    for (std::size_t ball = 0; ball < q.balls; ++ball) {
-      for (std::size_t t = 0; t < len; ++t) pos[t] = neg[t] = 0.0f;
-      const std::size_t kb = k0 + q.plain + 4 * ball;
-      for (std::size_t k = kb; k < kb + 4; ++k) {
-        const float* p = block + k * stride;
-        const float z = q.z[k];
-        for (std::size_t t = 0; t < len; ++t) {
-          const float d = z - p[t], e = z + p[t];
-          pos[t] += d * d;
-          neg[t] += e * e;
-        }
-      }
-      for (std::size_t t = 0; t < len; ++t) a[t] += neg[t] < pos[t] ? neg[t] : pos[t];
-    }
-  }
-  for (std::size_t t = 0; t < len; ++t)
-    b[t] =
-        q.h1 *
-        ((std::sqrt(static_cast<double>(gap2[0][t])) + std::sqrt(static_cast<double>(gap2[1][t]))) *
-             q.one_minus_rslack -
-         q.two_slack);
+  const float reject = reject_above(q);
   std::size_t count = 0;
-  for (std::size_t t = 0; t < len; ++t) {
-    if ((b[t] + q.obstacle_bound) * (1.0 - kBoundRelativeSlack) > q.limit) continue;
-    index[count] = static_cast<std::uint32_t>(t);
-    bound[count] = b[t];
-    ++count;
+  std::size_t t0 = 0;
+  for (; t0 + kGroup <= len; t0 += kGroup)
+    group(q, block, stride, t0, 0, reject, index, bound, count);
+  if (t0 < len && len >= kGroup) {  // the last 8, less those already taken
+    group(q, block, stride, len - kGroup, t0 - (len - kGroup), reject, index, bound, count);
+  } else {
+    for (; t0 < len; ++t0) {  // fewer than 8 in all
+      float gap2[2];
+      half_gap2(q, block + t0, stride, 0, gap2[0]);
+      half_gap2(q, block + t0, stride, 1, gap2[1]);
+      if (std::sqrt(gap2[0]) + std::sqrt(gap2[1]) <= reject)
+        consider(q, t0, gap2[0], gap2[1], index, bound, count);
+    }
   }
   return count;
+}
+
+// The node scan (task_database.hpp): the 8 lanes as one F8 (one AVX register, two SSE2 ones
+// on the baseline), operations and order as the scalar formula's, lane by lane.
+constexpr std::size_t kL = kNodeLanes;
+static_assert(kL == kGroup, "a node's lanes are one F8");
+
+// g2 = max(lo - x, x - hi, 0)^2 per lane.
+[[gnu::always_inline]] inline void box_gap2(const float* lo, const float* hi, float x, F8& g2) {
+  F8 l, h;
+  load(l, lo);
+  load(h, hi);
+  const F8 a = l - x, b = x - h, zero = {};
+  F8 g = a > b ? a : b;
+  g = g > zero ? g : zero;
+  g2 = g * g;
+}
+
+[[gnu::always_inline]] inline void config_roots(const NodeQuery& q, const float* fields,
+                                                float* root) {
+  const std::size_t dim = 2 * q.m;
+  const float* lo = fields;
+  const float* hi = fields + dim * kL;
+  F8 r[2];
+  for (std::size_t half = 0; half < 2; ++half) {
+    F8 a = {}, g2;
+    const std::size_t k0 = half * q.m;
+    for (std::size_t k = k0; k < k0 + q.plain; ++k) {
+      box_gap2(lo + k * kL, hi + k * kL, q.z[k], g2);
+      a += g2;
+    }
+    for (std::size_t ball = 0; ball < q.balls; ++ball) {  // either sign: the closer
+      F8 pos = {}, neg = {};
+      const std::size_t kb = k0 + q.plain + 4 * ball;
+      for (std::size_t k = kb; k < kb + 4; ++k) {
+        box_gap2(lo + k * kL, hi + k * kL, q.z[k], g2);
+        pos += g2;
+        box_gap2(lo + k * kL, hi + k * kL, -q.z[k], g2);
+        neg += g2;
+      }
+      a += neg < pos ? neg : pos;
+    }
+    sqrt8(a);
+    r[half] = a;
+  }
+  const F8 sum = r[0] + r[1];
+  std::memcpy(root, &sum, sizeof(sum));
+}
+
+[[gnu::always_inline]] inline void obstacle_roots(const NodeQuery& q, const float* fields,
+                                                  float (*out)[kL]) {
+  constexpr std::size_t kBoxes = 4, kFrame = 2 * 3 * kBoxes;  // fields per frame
+  const float* query = q.obstacles;
+  for (std::size_t frame = 0; frame < 2; ++frame) {
+    const float* lo = fields + 4 * q.m * kL + frame * kFrame * kL;
+    const float* hi = lo + (kFrame / 2) * kL;
+    float* sum = out[frame];
+    for (std::size_t i = 0; i < kL; ++i) sum[i] = 0.0f;
+    for (std::size_t o = 0; o < q.num_obstacles[frame]; ++o, query += 3) {
+      F8 closest, acc, g2;
+      for (std::size_t box = 0; box < kBoxes; ++box) {
+        acc = F8{};
+        for (std::size_t k = 0; k < 3; ++k) {
+          const std::size_t f = k * kBoxes + box;
+          box_gap2(lo + f * kL, hi + f * kL, query[k], g2);
+          acc += g2;
+        }
+        closest = box == 0 ? acc : (acc < closest ? acc : closest);
+      }
+      sqrt8(closest);
+      for (std::size_t i = 0; i < kL; ++i) sum[i] += closest[i];
+    }
+  }
+}
+
+void config_roots_base(const NodeQuery& q, const float* fields, float* root) {
+  config_roots(q, fields, root);
+}
+void obstacle_roots_base(const NodeQuery& q, const float* fields, float (*out)[kL]) {
+  obstacle_roots(q, fields, out);
 }
 
 std::size_t candidates_base(const LeafQuery& q, const float* block, std::size_t stride,
@@ -75,6 +249,14 @@ __attribute__((target("avx2"))) std::size_t candidates_avx2(const LeafQuery& q, 
                                                             std::size_t stride, std::size_t len,
                                                             std::uint32_t* index, double* bound) {
   return candidates(q, block, stride, len, index, bound);
+}
+__attribute__((target("avx2"))) void config_roots_avx2(const NodeQuery& q, const float* fields,
+                                                       float* root) {
+  config_roots(q, fields, root);
+}
+__attribute__((target("avx2"))) void obstacle_roots_avx2(const NodeQuery& q, const float* fields,
+                                                         float (*out)[kL]) {
+  obstacle_roots(q, fields, out);
 }
 #endif
 
@@ -104,6 +286,23 @@ std::size_t leaf_candidates(LeafScanIsa isa, const LeafQuery& q, const float* bl
 #endif
   (void)isa;
   return candidates_base(q, block, stride, len, index, bound);
+}
+
+void node_config_roots(LeafScanIsa isa, const NodeQuery& q, const float* fields, float* root) {
+#ifdef AGP_LEAF_SCAN_X86
+  if (isa == LeafScanIsa::kAvx2) return config_roots_avx2(q, fields, root);
+#endif
+  (void)isa;
+  config_roots_base(q, fields, root);
+}
+
+void node_obstacle_roots(LeafScanIsa isa, const NodeQuery& q, const float* fields,
+                         float (*obstacle_root)[kNodeLanes]) {
+#ifdef AGP_LEAF_SCAN_X86
+  if (isa == LeafScanIsa::kAvx2) return obstacle_roots_avx2(q, fields, obstacle_root);
+#endif
+  (void)isa;
+  obstacle_roots_base(q, fields, obstacle_root);
 }
 
 const char* leaf_scan_isa_name(LeafScanIsa isa) {

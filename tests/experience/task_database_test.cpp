@@ -265,6 +265,91 @@ TEST_F(TaskIndexTest, LeafScanIsSameOnEveryInstructionSet) {
   }
 }
 
+TEST_F(TaskIndexTest, LeafScanKeepsEveryTaskTheExactTestKeeps) {
+  // The leaf scan rejects most tasks on a float threshold with margins (reject_above) before
+  // the exact double test. Reference: the same kernel with an infinite limit, which disables
+  // the float threshold and returns every task with its exact bound b. With the limit placed
+  // exactly at a task's (b + obstacle bound)(1 - slack) the task must pass, one ulp below it
+  // it must not, and every other task passes iff the exact test says so, with the same bound.
+  using task_index_detail::LeafScanIsa;
+  Rng rng(11);
+  const std::size_t plain = 3, balls = 1, m = plain + 4 * balls, stride = 64;
+  std::vector<float> block(2 * m * stride), z(2 * m);
+  std::size_t checked = 0;
+  for (const double scale : {1.0, 1e-3, 1e4}) {
+    for (float& x : block) x = static_cast<float>(scale * rng.uniform(-2.0, 2.0));
+    for (float& x : z) x = static_cast<float>(scale * rng.uniform(-2.0, 2.0));
+    for (const double obstacle_bound : {0.0, 0.7 * scale}) {
+      task_index_detail::LeafQuery lq{z.data(),   plain,        balls,          m,  1.5,
+                                      1.0 - 1e-6, 1e-7 * scale, obstacle_bound, 0.0};
+      for (std::size_t len : {std::size_t{5}, std::size_t{8}, std::size_t{29}, std::size_t{64}}) {
+        for (LeafScanIsa isa : {LeafScanIsa::kBase, LeafScanIsa::kAvx2}) {
+          if (!task_index_detail::leaf_scan_isa_available(isa)) continue;
+          std::uint32_t all_index[64], index[64];
+          double all_bound[64], bound[64];
+          lq.limit = std::numeric_limits<double>::infinity();
+          ASSERT_EQ(task_index_detail::leaf_candidates(isa, lq, block.data(), stride, len,
+                                                       all_index, all_bound),
+                    len);
+          for (std::size_t pick = 0; pick < len; pick += 3) {
+            const double at =
+                (all_bound[pick] + obstacle_bound) * (1.0 - task_index_detail::kBoundRelativeSlack);
+            for (const double limit : {at, std::nextafter(at, -1e300)}) {
+              lq.limit = limit;
+              const std::size_t n = task_index_detail::leaf_candidates(isa, lq, block.data(),
+                                                                       stride, len, index, bound);
+              std::size_t j = 0;
+              for (std::size_t t = 0; t < len; ++t) {
+                const bool keeps = !((all_bound[t] + obstacle_bound) *
+                                         (1.0 - task_index_detail::kBoundRelativeSlack) >
+                                     limit);
+                if (t == pick) {
+                  EXPECT_EQ(keeps, limit == at);
+                }
+                if (!keeps) continue;
+                ASSERT_LT(j, n) << "task " << t << " dropped, len " << len << " scale " << scale;
+                EXPECT_EQ(index[j], t);
+                EXPECT_EQ(bound[j], all_bound[t]);
+                ++j;
+                ++checked;
+              }
+              EXPECT_EQ(j, n);
+            }
+          }
+        }
+      }
+    }
+  }
+  EXPECT_GT(checked, 1000u);
+}
+
+TEST_F(TaskIndexTest, SmallTreesAnswerAsTheLinearScan) {
+  // A root that is a leaf, wide nodes with fewer than 8 children, leaves of every size.
+  Rng rng(13);
+  for (const int n : {1, 2, 7, 31, 33, 65, 200, 700}) {
+    std::vector<TaskRecord> tasks;
+    TaskIndex index(space);
+    for (int i = 0; i < n; ++i) {
+      tasks.push_back(random_task(rng, 1, 3));
+      tasks.back().id = i + 1;
+      index.add_unindexed(tasks.back());
+    }
+    index.rebuild();
+    TaskComparisonSettings s;
+    s.max_distance = std::numeric_limits<double>::infinity();
+    for (int q = 0; q < 40; ++q) {
+      const VecX ci = test::random_arm_config(rng), cg = test::random_arm_config(rng);
+      const LocalObstacles obs = test::random_obstacles(rng, 2);
+      const ConfigView a(ci.data(), 6), b(cg.data(), 6);
+      double best = 0;
+      const std::ptrdiff_t linear = pick_example_linear(space, a, b, obs, tasks, s, &best);
+      const ExampleMatch m = index.pick(a, b, obs, s);
+      ASSERT_EQ(m.index, linear) << n << " tasks, query " << q;
+      EXPECT_EQ(m.distance.total, best);
+    }
+  }
+}
+
 TEST_F(TaskIndexTest, UnindexedTailAndIncrementalAdds) {
   Rng rng(7);
   std::vector<TaskRecord> tasks;

@@ -50,7 +50,7 @@ struct ExampleMatch {
   TaskDistance distance{0.0, 0.0, 0.0, std::numeric_limits<double>::infinity()};
   std::size_t scanned = 0;        // tasks whose lower bound was computed
   std::size_t evaluated = 0;      // tasks whose exact configuration distance was computed
-  std::size_t visited_nodes = 0;  // kd-tree nodes visited
+  std::size_t visited_nodes = 0;  // wide kd-tree nodes and leaves opened
   bool found() const { return index >= 0; }
 };
 
@@ -78,6 +78,22 @@ enum class LeafScanIsa : std::uint8_t { kBase, kAvx2 };  // ordered: each implie
 std::size_t leaf_candidates(LeafScanIsa isa, const LeafQuery& q, const float* block,
                             std::size_t stride, std::size_t len, std::uint32_t* index,
                             double* bound);
+// The node scan: the children of a wide node, one per lane of kNodeLanes (TaskIndex::WideNode).
+// `fields` holds the node's records, field f of lane i at fields[f kNodeLanes + i]: the
+// configuration boxes lo[2m], hi[2m], then per frame (init, goal) the obstacle boxes lo[3][4],
+// hi[3][4] (axis-major, 4 boxes). Writes per lane the float sum of the roots of the two
+// halves' squared gaps to the boxes (`root`), and per frame the float sum over the query's
+// obstacles of the root of its smallest squared gap to the 4 boxes (`obstacle_root[frame]`).
+inline constexpr std::size_t kNodeLanes = 8;
+struct NodeQuery {
+  const float* z;  // the query's embedding as floats, 2m
+  std::size_t plain, balls, m;
+  const float* obstacles;  // the query's obstacles as floats, xyz: init frame, then goal frame
+  std::size_t num_obstacles[2];
+};
+void node_config_roots(LeafScanIsa isa, const NodeQuery& q, const float* fields, float* root);
+void node_obstacle_roots(LeafScanIsa isa, const NodeQuery& q, const float* fields,
+                         float (*obstacle_root)[kNodeLanes]);
 LeafScanIsa best_leaf_scan_isa();
 bool leaf_scan_isa_available(LeafScanIsa isa);
 const char* leaf_scan_isa_name(LeafScanIsa isa);
@@ -89,7 +105,7 @@ class TaskIndex {
   // Tasks added since the last kd-tree build are scanned linearly; past this many the tree is
   // rebuilt (O(n log n)), so a query never scans more than this many unindexed tasks.
   static constexpr std::size_t kMaxUnindexed = 128;
-  static constexpr std::size_t kLeafSize = 64;
+  static constexpr std::size_t kLeafSize = 32;
   static constexpr int kMaxDepth = 61;  // a node this deep is a leaf
 
   explicit TaskIndex(const ConfigSpace& space);
@@ -151,12 +167,26 @@ class TaskIndex {
     // Per frame (init, goal): bit 0 some task has no obstacle there, bit 1 some task has one.
     std::uint8_t obstacle_flags[2] = {0, 0};
   };
-  // What a search reads of a node, as floats rounded outwards (lo down, hi up) so that float
-  // bounds never exceed the double ones: its configuration box lo[2m], hi[2m] (node_box_f_,
-  // read when the node is pushed), and per frame its obstacle boxes lo[3][kBoxesPerFrame],
-  // hi[3][...] (node_obstacle_f_, read when it comes out of the heap, prefetched when it goes
-  // in). A search is bound by memory, not arithmetic.
+  // A node's bounding records, as floats rounded outwards (lo down, hi up) so that float
+  // bounds never exceed the double ones: its configuration box lo[2m], hi[2m] (node_box_f_),
+  // and per frame its obstacle boxes lo[3][kBoxesPerFrame], hi[3][...] (node_obstacle_f_).
   static constexpr std::size_t kObstacleFloats = 2 * 3 * kBoxesPerFrame;  // per frame
+  // The search runs on a tree of kWide-ary nodes collapsed from the binary kd-tree (the
+  // binary nodes three levels down, or leaves met earlier, become the children of one wide
+  // node): the bounds of a node's children are one pass over lanes (a child per float lane),
+  // instead of a dependent chain of cache misses and scalar bounds per binary node. The binary
+  // tree (nodes_, node_box_f_, node_obstacle_f_) exists only while building.
+  static constexpr std::size_t kWide = task_index_detail::kNodeLanes;
+  struct WideNode {
+    // Per lane: a wide node's index, kLeafChild (slots [begin, end) of tree_) or kNoChild.
+    std::int32_t child[kWide];
+    std::uint32_t begin[kWide], end[kWide];
+    std::uint8_t obstacle_flags[2][kWide];  // as Node::obstacle_flags, per lane
+  };
+  static constexpr std::int32_t kLeafChild = -1, kNoChild = -2;
+  // Floats of one lane's records in wide_f_: the binary record's fields, each field's 8 lanes
+  // adjacent (field f of lane i at f kWide + i; unused lanes: empty boxes).
+  std::size_t wide_fields() const { return 4 * static_cast<std::size_t>(m_) + 2 * kObstacleFloats; }
   // Flat copies of tasks in the order they are scanned (leaf order for the tree), so that a
   // leaf is one contiguous run of memory.
   struct Slots {
@@ -180,8 +210,12 @@ class TaskIndex {
   void build_node(int id, std::vector<std::uint32_t>& order, const std::vector<double>& points,
                   const std::vector<double>& features, std::uint32_t begin, std::uint32_t end,
                   int depth);
-  double node_config_bound(int node, const Query& q) const;
-  double node_obstacle_bound(int node, const Query& q) const;
+  // The wide node over the binary node `node`'s descendants; returns its index.
+  std::int32_t collapse(int node);
+  // Lower bounds of the configuration part of dist(T, T') over the tasks under each lane of
+  // wide node `w` (config[lane]); of the obstacle part (obstacle[lane], weighted by h2).
+  void wide_config_bounds(std::size_t w, const Query& q, double* config) const;
+  void wide_obstacle_bounds(std::size_t w, const Query& q, double* obstacle) const;
   // One task; `config_bound` is a lower bound of its configuration part already known (NaN:
   // computed here from the double embedding).
   void scan(const Slots& slots, std::size_t slot, const Query& q, Nearest& best,
@@ -202,12 +236,14 @@ class TaskIndex {
   // (vectorised) from one run of memory; a task passing this slackened float bound is
   // re-checked by scan().
   std::vector<float> point_f_;
-  double max_abs_ = 0.0;  // largest |coordinate| of the embeddings in point_f_
-  Slots tail_;            // tasks [indexed_, size()) in insertion order
-  std::vector<Node> nodes_;
-  std::vector<float> node_box_f_;       // 4m per node
-  std::vector<float> node_obstacle_f_;  // 2 kObstacleFloats per node
-  double max_obstacle_abs_ = 0.0;       // largest |coordinate| of the boxes in node_obstacle_f_
+  double max_abs_ = 0.0;                // largest |coordinate| of the embeddings in point_f_
+  Slots tail_;                          // tasks [indexed_, size()) in insertion order
+  std::vector<Node> nodes_;             // the binary tree, while building
+  std::vector<float> node_box_f_;       // 4m per node, while building
+  std::vector<float> node_obstacle_f_;  // 2 kObstacleFloats per node, while building
+  std::vector<WideNode> wide_;          // the search's tree; wide_[0] is the root
+  std::vector<float> wide_f_;           // kWide wide_fields() per wide node
+  double max_obstacle_abs_ = 0.0;       // largest |coordinate| of the obstacle boxes
   std::size_t indexed_ = 0;
   task_index_detail::LeafScanIsa leaf_isa_ = task_index_detail::best_leaf_scan_isa();
 };
