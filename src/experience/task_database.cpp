@@ -225,6 +225,8 @@ void TaskIndex::clear() {
   wide_.clear();
   wide_f_.clear();
   point_f_.clear();
+  leaf_obstacle_f_.clear();
+  leaf_obstacle_count_.clear();
   max_abs_ = 0.0;
   max_obstacle_abs_ = 0.0;
   indexed_ = 0;
@@ -252,6 +254,8 @@ void TaskIndex::rebuild() {
   tree_.clear();
   tail_.clear();
   point_f_.clear();
+  leaf_obstacle_f_.clear();
+  leaf_obstacle_count_.clear();
   max_abs_ = 0.0;
   max_obstacle_abs_ = 0.0;
   indexed_ = 0;
@@ -285,6 +289,26 @@ void TaskIndex::rebuild() {
         max_abs_ = std::max(max_abs_, std::abs(x));
         block[k * len + i] = static_cast<float>(x);
       }
+  }
+  // Each leaf's init-frame obstacles, laid out as its block (task_index_detail::LeafObstacles).
+  constexpr std::size_t kSlots = task_index_detail::kLeafObstacleSlots;
+  leaf_obstacle_f_.assign(static_cast<std::size_t>(n) * 3 * kSlots,
+                          std::numeric_limits<float>::infinity());
+  leaf_obstacle_count_.assign(n, 0);
+  for (const Node& node : nodes_) {
+    if (node.left >= 0) continue;
+    const std::size_t len = node.end - node.begin;
+    float* block = leaf_obstacle_f_.data() + static_cast<std::size_t>(node.begin) * 3 * kSlots;
+    for (std::size_t i = 0; i < len; ++i) {
+      const std::vector<LocalObstacle>& list = records_[tree_.task[node.begin + i]].obstacles.init;
+      leaf_obstacle_count_[node.begin + i] =
+          static_cast<std::uint8_t>(std::min<std::size_t>(list.size(), 255));
+      if (list.size() > kSlots) continue;  // no bound of its own
+      for (std::size_t slot = 0; slot < list.size(); ++slot)
+        for (std::size_t k = 0; k < 3; ++k)
+          block[(3 * slot + k) * len + i] =
+              static_cast<float>(list[slot].p_FO[static_cast<Eigen::Index>(k)]);
+    }
   }
   // The search's tree, then the binary one is no longer needed.
   wide_.reserve(nodes_.size() / 4 + 1);
@@ -593,14 +617,25 @@ void TaskIndex::scan_leaf(std::uint32_t begin, std::uint32_t end, double obstacl
                                   1.0 - q.float_rslack,
                                   2.0 * q.float_slack,
                                   obstacle_bound,
-                                  0.0};
+                                  0.0,
+                                  q.obstacles_f,
+                                  q.num_init,
+                                  s.h2,
+                                  s.missing_obstacle_cost,
+                                  q.obstacle_rslack,
+                                  q.obstacle_slack};
+  constexpr std::size_t kSlots = task_index_detail::kLeafObstacleSlots;
+  const float* obstacle_block =
+      leaf_obstacle_f_.data() + static_cast<std::size_t>(begin) * 3 * kSlots;
   std::uint32_t index[kMaxLeafChunk];
   double bound[kMaxLeafChunk];
   for (std::uint32_t c = begin; c < end; c += kMaxLeafChunk) {
     const std::uint32_t len = std::min<std::uint32_t>(kMaxLeafChunk, end - c);
     lq.limit = best.bound();
+    const task_index_detail::LeafObstacles obstacles{obstacle_block + (c - begin),
+                                                     leaf_obstacle_count_.data() + c};
     const std::size_t count = task_index_detail::leaf_candidates(leaf_isa_, lq, block + (c - begin),
-                                                                 n, len, index, bound);
+                                                                 &obstacles, n, len, index, bound);
     best.scanned += len;
     for (std::size_t i = 0; i < count; ++i) {
       // The leaf's obstacle bound holds for each of its tasks: most are pruned without reading

@@ -10,7 +10,9 @@
 // The leaf scan tests 8 tasks at a time in float against a threshold with margins
 // (reject_above) and computes the exact double bound of the old formula only for the few that
 // pass it: the same tasks with the same bounds as the double test of every task, for a tenth
-// of the double arithmetic.
+// of the double arithmetic. A task that passes is then tested with its own float bound of the
+// init frame's obstacle term (the leaf's copy of its obstacles, 8 tasks at a time), which
+// spares most tasks of a moving-obstacle workload the exact obstacle term in double.
 
 #include <cmath>
 #include <cstddef>
@@ -94,15 +96,16 @@ float reject_above(const LeafQuery& q) {
   return static_cast<double>(f) < t ? std::nextafter(f, kNever) : f;
 }
 
-// The exact test, in double, of a task the float root did not reject.
+// The exact test, in double, of a task the float root did not reject (`obstacle`: a lower
+// bound of its obstacle part, at least the leaf's).
 [[gnu::always_inline]] inline void consider(const LeafQuery& q, std::size_t t, float g_init,
-                                            float g_goal, std::uint32_t* index, double* bound,
-                                            std::size_t& count) {
+                                            float g_goal, double obstacle, std::uint32_t* index,
+                                            double* bound, std::size_t& count) {
   const double b =
       q.h1 * ((std::sqrt(static_cast<double>(g_init)) + std::sqrt(static_cast<double>(g_goal))) *
                   q.one_minus_rslack -
               q.two_slack);
-  if ((b + q.obstacle_bound) * (1.0 - kBoundRelativeSlack) > q.limit) return;
+  if ((b + obstacle) * (1.0 - kBoundRelativeSlack) > q.limit) return;
   index[count] = static_cast<std::uint32_t>(t);
   bound[count] = b;
   ++count;
@@ -115,47 +118,97 @@ float reject_above(const LeafQuery& q) {
   return bits & (0xffu << from);
 }
 
+// Per lane, the float sum over the query's init-frame obstacles of the root of the smallest
+// squared distance to the task's obstacle slots (unused slots at +inf): obstacle_term over
+// that frame but for rounding, the operations of the node scan's obstacle roots.
+[[gnu::always_inline]] inline void obstacle_roots8(const LeafQuery& q, const float* xyz,
+                                                   std::size_t stride, F8& sum) {
+  sum = F8{};
+  for (std::size_t o = 0; o < q.num_init; ++o) {
+    const float* v = q.init_obstacles + 3 * o;
+    F8 closest;
+    for (std::size_t slot = 0; slot < kLeafObstacleSlots; ++slot) {
+      F8 acc = {};
+      for (std::size_t k = 0; k < 3; ++k) {
+        F8 x;
+        load(x, xyz + (3 * slot + k) * stride);
+        const F8 d = v[k] - x;
+        acc += d * d;
+      }
+      closest = slot == 0 ? acc : (acc < closest ? acc : closest);
+    }
+    sqrt8(closest);
+    sum += closest;
+  }
+}
+
+// A task's own init-frame obstacle bound (h2 times a lower bound of obstacle_term over that
+// frame, slackened as a node's), or 0 when it has more obstacles there than slots.
+[[gnu::always_inline]] inline double own_obstacle_bound(const LeafQuery& q, std::uint8_t count,
+                                                        float root_sum) {
+  const auto n = static_cast<double>(q.num_init);
+  if (count == 0) return q.h2 * q.missing_cost * n;
+  if (count > kLeafObstacleSlots) return 0.0;
+  return q.h2 * (static_cast<double>(root_sum) * (1.0 - q.obstacle_rslack) - q.obstacle_slack * n);
+}
+
 // The 8 tasks from `base`, those from base + from on. The init half first: a lane whose root
 // alone exceeds the threshold fails (the float sum of two roots is at least either), and when
-// every lane does, the goal half is never read.
-[[gnu::always_inline]] inline void group(const LeafQuery& q, const float* block, std::size_t stride,
-                                         std::size_t base, std::size_t from, float reject,
-                                         std::uint32_t* index, double* bound, std::size_t& count) {
+// every lane does, the goal half is never read. The tasks' own obstacle bounds only for a
+// group some task of which passes the rest.
+struct Scan {
+  const LeafQuery& q;
+  const float* block;
+  const LeafObstacles* obstacles;
+  std::size_t stride;
+  float reject;
+  std::uint32_t* index;
+  double* bound;
+  std::size_t count;
+};
+[[gnu::always_inline]] inline void group(Scan& s, std::size_t base, std::size_t from) {
   F8 gap2[2], root[2];
-  half_gap2(q, block + base, stride, 0, gap2[0]);
+  half_gap2(s.q, s.block + base, s.stride, 0, gap2[0]);
   root[0] = gap2[0];
   sqrt8(root[0]);
-  if (lanes_at_most(root[0], reject, from) == 0) return;
-  half_gap2(q, block + base, stride, 1, gap2[1]);
+  if (lanes_at_most(root[0], s.reject, from) == 0) return;
+  half_gap2(s.q, s.block + base, s.stride, 1, gap2[1]);
   root[1] = gap2[1];
   sqrt8(root[1]);
   const F8 sum = root[0] + root[1];
-  for (unsigned keep = lanes_at_most(sum, reject, from); keep != 0; keep &= keep - 1) {
-    const auto i = static_cast<std::size_t>(__builtin_ctz(keep));  // rare
-    consider(q, base + i, gap2[0][i], gap2[1][i], index, bound, count);
+  unsigned keep = lanes_at_most(sum, s.reject, from);
+  if (keep == 0) return;
+  F8 own = {};
+  const bool with_own = s.obstacles != nullptr && s.q.num_init > 0 && s.q.h2 > 0.0;
+  if (with_own) obstacle_roots8(s.q, s.obstacles->xyz + base, s.stride, own);
+  for (; keep != 0; keep &= keep - 1) {
+    const auto i = static_cast<std::size_t>(__builtin_ctz(keep));
+    double obstacle = s.q.obstacle_bound;
+    if (with_own)
+      obstacle = std::max(obstacle, own_obstacle_bound(s.q, s.obstacles->count[base + i], own[i]));
+    consider(s.q, base + i, gap2[0][i], gap2[1][i], obstacle, s.index, s.bound, s.count);
   }
 }
 
 [[gnu::always_inline]] inline std::size_t candidates(const LeafQuery& q, const float* block,
+                                                     const LeafObstacles* obstacles,
                                                      std::size_t stride, std::size_t len,
                                                      std::uint32_t* index, double* bound) {
-  const float reject = reject_above(q);
-  std::size_t count = 0;
+  Scan s{q, block, obstacles, stride, reject_above(q), index, bound, 0};
   std::size_t t0 = 0;
-  for (; t0 + kGroup <= len; t0 += kGroup)
-    group(q, block, stride, t0, 0, reject, index, bound, count);
-  if (t0 < len && len >= kGroup) {  // the last 8, less those already taken
-    group(q, block, stride, len - kGroup, t0 - (len - kGroup), reject, index, bound, count);
+  for (; t0 + kGroup <= len; t0 += kGroup) group(s, t0, 0);
+  if (t0 < len && len >= kGroup) {
+    group(s, len - kGroup, t0 - (len - kGroup));  // the last 8, less those already taken
   } else {
-    for (; t0 < len; ++t0) {  // fewer than 8 in all
+    for (; t0 < len; ++t0) {  // fewer than 8 in all: no own obstacle bounds
       float gap2[2];
       half_gap2(q, block + t0, stride, 0, gap2[0]);
       half_gap2(q, block + t0, stride, 1, gap2[1]);
-      if (std::sqrt(gap2[0]) + std::sqrt(gap2[1]) <= reject)
-        consider(q, t0, gap2[0], gap2[1], index, bound, count);
+      if (std::sqrt(gap2[0]) + std::sqrt(gap2[1]) <= s.reject)
+        consider(q, t0, gap2[0], gap2[1], q.obstacle_bound, index, bound, s.count);
     }
   }
-  return count;
+  return s.count;
 }
 
 // The node scan (task_database.hpp): the 8 lanes as one F8 (one AVX register, two SSE2 ones
@@ -238,17 +291,19 @@ void obstacle_roots_base(const NodeQuery& q, const float* fields, float (*out)[k
   obstacle_roots(q, fields, out);
 }
 
-std::size_t candidates_base(const LeafQuery& q, const float* block, std::size_t stride,
-                            std::size_t len, std::uint32_t* index, double* bound) {
-  return candidates(q, block, stride, len, index, bound);
+std::size_t candidates_base(const LeafQuery& q, const float* block, const LeafObstacles* obstacles,
+                            std::size_t stride, std::size_t len, std::uint32_t* index,
+                            double* bound) {
+  return candidates(q, block, obstacles, stride, len, index, bound);
 }
 
 #if defined(__x86_64__) && defined(__GNUC__)
 #define AGP_LEAF_SCAN_X86 1
 __attribute__((target("avx2"))) std::size_t candidates_avx2(const LeafQuery& q, const float* block,
+                                                            const LeafObstacles* obstacles,
                                                             std::size_t stride, std::size_t len,
                                                             std::uint32_t* index, double* bound) {
-  return candidates(q, block, stride, len, index, bound);
+  return candidates(q, block, obstacles, stride, len, index, bound);
 }
 __attribute__((target("avx2"))) void config_roots_avx2(const NodeQuery& q, const float* fields,
                                                        float* root) {
@@ -278,14 +333,15 @@ bool leaf_scan_isa_available(LeafScanIsa isa) {
 }
 
 std::size_t leaf_candidates(LeafScanIsa isa, const LeafQuery& q, const float* block,
-                            std::size_t stride, std::size_t len, std::uint32_t* index,
-                            double* bound) {
+                            const LeafObstacles* obstacles, std::size_t stride, std::size_t len,
+                            std::uint32_t* index, double* bound) {
   AGP_DEBUG_ASSERT(len <= kMaxLeafChunk, "leaf chunk of " << len << " tasks");
 #ifdef AGP_LEAF_SCAN_X86
-  if (isa == LeafScanIsa::kAvx2) return candidates_avx2(q, block, stride, len, index, bound);
+  if (isa == LeafScanIsa::kAvx2)
+    return candidates_avx2(q, block, obstacles, stride, len, index, bound);
 #endif
   (void)isa;
-  return candidates_base(q, block, stride, len, index, bound);
+  return candidates_base(q, block, obstacles, stride, len, index, bound);
 }
 
 void node_config_roots(LeafScanIsa isa, const NodeQuery& q, const float* fields, float* root) {

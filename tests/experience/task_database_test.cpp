@@ -200,28 +200,37 @@ TEST_F(TaskIndexTest, AnswersExactlyAsTheLinearScan) {
   EXPECT_LT(evaluated / queries, tasks.size() / 5) << "mean evaluated " << evaluated / queries;
 }
 
+// A leaf block of 2m rows of `stride` floats and a query embedding, uniform in [-r, r].
+void random_leaf(Rng& rng, std::size_t m, std::size_t stride, double r, std::vector<float>& block,
+                 std::vector<float>& z) {
+  block.resize(2 * m * stride);
+  z.resize(2 * m);
+  for (float& x : block) x = static_cast<float>(rng.uniform(-r, r));
+  for (float& x : z) x = static_cast<float>(rng.uniform(-r, r));
+}
+
 TEST_F(TaskIndexTest, LeafScanIsSameOnEveryInstructionSet) {
   using task_index_detail::LeafScanIsa;
   // The kernel alone: random blocks (2 plain coordinates and a ball per half), every length.
   Rng rng(5);
   const std::size_t plain = 2, balls = 1, m = plain + 4 * balls, stride = 70;
-  std::vector<float> block(2 * m * stride), z(2 * m);
-  for (float& x : block) x = static_cast<float>(rng.uniform(-2.0, 2.0));
-  for (float& x : z) x = static_cast<float>(rng.uniform(-2.0, 2.0));
-  task_index_detail::LeafQuery lq{z.data(), plain, balls, m, 1.5, 1.0 - 1e-6, 1e-7, 0.25, 0.0};
+  std::vector<float> block, z;
+  random_leaf(rng, m, stride, 2.0, block, z);
+  task_index_detail::LeafQuery lq{z.data(), plain,   balls, m,   1.5, 1.0 - 1e-6, 1e-7, 0.25,
+                                  0.0,      nullptr, 0,     0.0, 0.0, 0.0,        0.0};
   lq.limit = 10.0;  // about half pass
   std::size_t passed = 0, bounded = 0;
   for (std::size_t len = 1; len <= task_index_detail::kMaxLeafChunk; ++len) {
     std::uint32_t index_base[64], index_other[64];
     double bound_base[64], bound_other[64];
     const std::size_t n_base = task_index_detail::leaf_candidates(
-        LeafScanIsa::kBase, lq, block.data(), stride, len, index_base, bound_base);
+        LeafScanIsa::kBase, lq, block.data(), nullptr, stride, len, index_base, bound_base);
     passed += n_base;
     bounded += len;
     for (LeafScanIsa isa : {LeafScanIsa::kAvx2}) {
       if (!task_index_detail::leaf_scan_isa_available(isa)) continue;
-      const std::size_t n = task_index_detail::leaf_candidates(isa, lq, block.data(), stride, len,
-                                                               index_other, bound_other);
+      const std::size_t n = task_index_detail::leaf_candidates(
+          isa, lq, block.data(), nullptr, stride, len, index_other, bound_other);
       ASSERT_EQ(n, n_base) << "len " << len;
       for (std::size_t i = 0; i < n; ++i) {
         EXPECT_EQ(index_other[i], index_base[i]);
@@ -274,21 +283,21 @@ TEST_F(TaskIndexTest, LeafScanKeepsEveryTaskTheExactTestKeeps) {
   using task_index_detail::LeafScanIsa;
   Rng rng(11);
   const std::size_t plain = 3, balls = 1, m = plain + 4 * balls, stride = 64;
-  std::vector<float> block(2 * m * stride), z(2 * m);
+  std::vector<float> block, z;
   std::size_t checked = 0;
   for (const double scale : {1.0, 1e-3, 1e4}) {
-    for (float& x : block) x = static_cast<float>(scale * rng.uniform(-2.0, 2.0));
-    for (float& x : z) x = static_cast<float>(scale * rng.uniform(-2.0, 2.0));
+    random_leaf(rng, m, stride, 2.0 * scale, block, z);
     for (const double obstacle_bound : {0.0, 0.7 * scale}) {
-      task_index_detail::LeafQuery lq{z.data(),   plain,        balls,          m,  1.5,
-                                      1.0 - 1e-6, 1e-7 * scale, obstacle_bound, 0.0};
+      task_index_detail::LeafQuery lq{
+          z.data(), plain,   balls, m,   1.5, 1.0 - 1e-6, 1e-7 * scale, obstacle_bound,
+          0.0,      nullptr, 0,     0.0, 0.0, 0.0,        0.0};
       for (std::size_t len : {std::size_t{5}, std::size_t{8}, std::size_t{29}, std::size_t{64}}) {
         for (LeafScanIsa isa : {LeafScanIsa::kBase, LeafScanIsa::kAvx2}) {
           if (!task_index_detail::leaf_scan_isa_available(isa)) continue;
           std::uint32_t all_index[64], index[64];
           double all_bound[64], bound[64];
           lq.limit = std::numeric_limits<double>::infinity();
-          ASSERT_EQ(task_index_detail::leaf_candidates(isa, lq, block.data(), stride, len,
+          ASSERT_EQ(task_index_detail::leaf_candidates(isa, lq, block.data(), nullptr, stride, len,
                                                        all_index, all_bound),
                     len);
           for (std::size_t pick = 0; pick < len; pick += 3) {
@@ -296,8 +305,8 @@ TEST_F(TaskIndexTest, LeafScanKeepsEveryTaskTheExactTestKeeps) {
                 (all_bound[pick] + obstacle_bound) * (1.0 - task_index_detail::kBoundRelativeSlack);
             for (const double limit : {at, std::nextafter(at, -1e300)}) {
               lq.limit = limit;
-              const std::size_t n = task_index_detail::leaf_candidates(isa, lq, block.data(),
-                                                                       stride, len, index, bound);
+              const std::size_t n = task_index_detail::leaf_candidates(
+                  isa, lq, block.data(), nullptr, stride, len, index, bound);
               std::size_t j = 0;
               for (std::size_t t = 0; t < len; ++t) {
                 const bool keeps = !((all_bound[t] + obstacle_bound) *
@@ -321,6 +330,87 @@ TEST_F(TaskIndexTest, LeafScanKeepsEveryTaskTheExactTestKeeps) {
     }
   }
   EXPECT_GT(checked, 1000u);
+}
+
+TEST_F(TaskIndexTest, LeafScanOwnObstacleBoundsNeverDropWhatTheExactTestKeeps) {
+  // With the tasks' init-frame obstacles, the leaf scan also tests each task's own float
+  // bound of h2 obstacle_term over that frame. Reference, in double: a task whose
+  // (b + max(leaf bound, h2 obstacle_term_flat(init frame))) (1 - slack) <= limit must be
+  // kept (b: its configuration bound from a scan with an infinite limit); every task kept
+  // passes the configuration test alone; and the own bounds do reject some tasks.
+  using task_index_detail::kLeafObstacleSlots;
+  using task_index_detail::LeafScanIsa;
+  Rng rng(17);
+  const std::size_t plain = 3, balls = 1, m = plain + 4 * balls, len = 64;
+  std::vector<float> block, z;
+  random_leaf(rng, m, len, 1.0, block, z);
+  // Each task: 0 to 5 init-frame obstacles (5: more than the slots, no bound of its own).
+  std::vector<std::vector<double>> task_xyz(len);
+  std::vector<float> xyz(3 * kLeafObstacleSlots * len, std::numeric_limits<float>::infinity());
+  std::vector<std::uint8_t> count(len);
+  for (std::size_t t = 0; t < len; ++t) {
+    count[t] = static_cast<std::uint8_t>(rng.uniform_index(6));
+    for (std::size_t o = 0; o < count[t]; ++o)
+      for (std::size_t k = 0; k < 3; ++k) {
+        const double x = rng.uniform(-0.5, 0.5);
+        task_xyz[t].push_back(x);
+        if (count[t] <= kLeafObstacleSlots) xyz[(3 * o + k) * len + t] = static_cast<float>(x);
+      }
+  }
+  std::vector<double> query_xyz;
+  std::vector<float> query_f;
+  for (int i = 0; i < 9; ++i) {
+    query_xyz.push_back(rng.uniform(-0.5, 0.5));
+    query_f.push_back(static_cast<float>(query_xyz.back()));
+  }
+  const double h2 = 4.0, missing = 0.5, leaf_bound = 0.3;
+  const double rslack = (3 + 8) * 0x1p-22 + 1e-6, slack = std::sqrt(3.0) * 0.5 * 0x1p-21 + 1e-9;
+  task_index_detail::LeafQuery lq{z.data(),   plain, balls,      m,      1.0,
+                                  1.0 - 1e-6, 1e-7,  leaf_bound, 0.0,    query_f.data(),
+                                  3,          h2,    missing,    rslack, slack};
+  const task_index_detail::LeafObstacles obstacles{xyz.data(), count.data()};
+  std::size_t own_rejections = 0, kept_checked = 0;
+  for (LeafScanIsa isa : {LeafScanIsa::kBase, LeafScanIsa::kAvx2}) {
+    if (!task_index_detail::leaf_scan_isa_available(isa)) continue;
+    std::uint32_t all_index[64], index[64], config_index[64];
+    double all_bound[64], bound[64], config_bound[64];
+    lq.limit = std::numeric_limits<double>::infinity();
+    ASSERT_EQ(task_index_detail::leaf_candidates(isa, lq, block.data(), nullptr, len, len,
+                                                 all_index, all_bound),
+              len);
+    std::vector<double> exact(len);
+    for (std::size_t t = 0; t < len; ++t)
+      exact[t] =
+          (all_bound[t] +
+           std::max(leaf_bound, h2 * obstacle_term_flat(query_xyz.data(), 3, task_xyz[t].data(),
+                                                        task_xyz[t].size() / 3, missing))) *
+          (1.0 - task_index_detail::kBoundRelativeSlack);
+    for (std::size_t pick = 0; pick < len; ++pick) {
+      lq.limit = exact[pick];
+      const std::size_t n = task_index_detail::leaf_candidates(isa, lq, block.data(), &obstacles,
+                                                               len, len, index, bound);
+      const std::size_t n_config = task_index_detail::leaf_candidates(
+          isa, lq, block.data(), nullptr, len, len, config_index, config_bound);
+      std::vector<bool> kept(len, false), config_kept(len, false);
+      for (std::size_t i = 0; i < n; ++i) {
+        kept[index[i]] = true;
+        EXPECT_EQ(bound[i], all_bound[index[i]]);
+      }
+      for (std::size_t i = 0; i < n_config; ++i) config_kept[config_index[i]] = true;
+      for (std::size_t t = 0; t < len; ++t) {
+        if (exact[t] <= lq.limit) {
+          EXPECT_TRUE(kept[t]) << "task " << t << " dropped at the limit of task " << pick;
+          ++kept_checked;
+        }
+        if (kept[t]) {
+          EXPECT_TRUE(config_kept[t]) << "task " << t;
+        }
+        own_rejections += config_kept[t] && !kept[t];
+      }
+    }
+  }
+  EXPECT_GT(kept_checked, 100u);
+  EXPECT_GT(own_rejections, 100u);
 }
 
 TEST_F(TaskIndexTest, SmallTreesAnswerAsTheLinearScan) {

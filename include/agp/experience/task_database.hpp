@@ -70,14 +70,32 @@ struct LeafQuery {
   double h1, one_minus_rslack, two_slack;
   double obstacle_bound;  // of every task of the leaf
   double limit;           // a task passes unless (bound + obstacle_bound)(1 - rel. slack) > limit
+  // For the tasks' own init-frame obstacle bounds (leaf_candidates' `obstacles`): the query's
+  // init-frame obstacles as floats (xyz), their number, h2, the missing-obstacle cost, and the
+  // float slacks of an obstacle bound (relative, and absolute per query obstacle).
+  const float* init_obstacles;
+  std::size_t num_init;
+  double h2, missing_cost, obstacle_rslack, obstacle_slack;
+};
+// A leaf block's init-frame obstacles, laid out as its embedding: axis k of slot s of task t at
+// xyz[(3 s + k) stride + t] (unused slots +inf), and each task's number of obstacles there
+// (beyond kLeafObstacleSlots the task gets no bound of its own).
+inline constexpr std::size_t kLeafObstacleSlots = 4;
+struct LeafObstacles {
+  const float* xyz;
+  const std::uint8_t* count;
 };
 
 enum class LeafScanIsa : std::uint8_t { kBase, kAvx2 };  // ordered: each implies the last
 // The tasks t < len of a leaf block (coordinate k of task t at block[k stride + t]) that pass:
 // writes their t and configuration bound, returns how many. Every ISA returns the same.
+// With `obstacles` (may be null) a task that passes on its configuration bound and the leaf's
+// obstacle bound is also tested with its own init-frame obstacle bound (a float lower bound of
+// h2 obstacle_term over that frame): it passes unless
+// (bound + max(obstacle_bound, its own))(1 - rel. slack) > limit.
 std::size_t leaf_candidates(LeafScanIsa isa, const LeafQuery& q, const float* block,
-                            std::size_t stride, std::size_t len, std::uint32_t* index,
-                            double* bound);
+                            const LeafObstacles* obstacles, std::size_t stride, std::size_t len,
+                            std::uint32_t* index, double* bound);
 // The node scan: the children of a wide node, one per lane of kNodeLanes (TaskIndex::WideNode).
 // `fields` holds the node's records, field f of lane i at fields[f kNodeLanes + i]: the
 // configuration boxes lo[2m], hi[2m], then per frame (init, goal) the obstacle boxes lo[3][4],
@@ -236,7 +254,11 @@ class TaskIndex {
   // (vectorised) from one run of memory; a task passing this slackened float bound is
   // re-checked by scan().
   std::vector<float> point_f_;
-  double max_abs_ = 0.0;                // largest |coordinate| of the embeddings in point_f_
+  double max_abs_ = 0.0;  // largest |coordinate| of the embeddings in point_f_
+  // The tasks' init-frame obstacles per leaf block (task_index_detail::LeafObstacles): floats
+  // at 3 kLeafObstacleSlots per slot, counts per slot.
+  std::vector<float> leaf_obstacle_f_;
+  std::vector<std::uint8_t> leaf_obstacle_count_;
   Slots tail_;                          // tasks [indexed_, size()) in insertion order
   std::vector<Node> nodes_;             // the binary tree, while building
   std::vector<float> node_box_f_;       // 4m per node, while building
