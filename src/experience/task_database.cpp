@@ -306,7 +306,7 @@ void TaskIndex::rebuild() {
       if (list.size() > kSlots) continue;  // no bound of its own
       for (std::size_t slot = 0; slot < list.size(); ++slot)
         for (std::size_t k = 0; k < 3; ++k)
-          block[(3 * slot + k) * len + i] =
+          block[(k * kSlots + slot) * len + i] =
               static_cast<float>(list[slot].p_FO[static_cast<Eigen::Index>(k)]);
     }
   }

@@ -118,24 +118,47 @@ float reject_above(const LeafQuery& q) {
   return bits & (0xffu << from);
 }
 
-// Per lane, the float sum over the query's init-frame obstacles of the root of the smallest
-// squared distance to the task's obstacle slots (unused slots at +inf): obstacle_term over
-// that frame but for rounding, the operations of the node scan's obstacle roots.
-[[gnu::always_inline]] inline void obstacle_roots8(const LeafQuery& q, const float* xyz,
-                                                   std::size_t stride, F8& sum) {
+// g2 = max(lo - x, x - hi, 0)^2 per lane.
+[[gnu::always_inline]] inline void box_gap2(const float* lo, const float* hi, float x, F8& g2) {
+  F8 l, h;
+  load(l, lo);
+  load(h, hi);
+  const F8 a = l - x, b = x - h, zero = {};
+  F8 g = a > b ? a : b;
+  g = g > zero ? g : zero;
+  g2 = g * g;
+}
+
+// Per lane, the float sum over `count` query obstacles (xyz) of the root of the smallest
+// squared gap to 4 boxes, axis k of box j at lo / hi[(4 k + j) lane_stride] (unused boxes
+// empty or at +inf): a lower bound of obstacle_term over the obstacles they cover, but for
+// float rounding. Shared by the node scan (the boxes of a frame per lane) and, with kPoints,
+// the leaf scan (a task's own obstacles per lane, boxes of one point: hi is lo, and the gap
+// is the plain difference, the same value for one subtraction instead of four operations).
+constexpr std::size_t kBoxes = 4;
+static_assert(kBoxes == kLeafObstacleSlots, "a task's obstacle slots are scanned as boxes");
+template <bool kPoints>
+[[gnu::always_inline]] inline void closest_box_roots(const float* query, std::size_t count,
+                                                     const float* lo, const float* hi,
+                                                     std::size_t lane_stride, F8& sum) {
   sum = F8{};
-  for (std::size_t o = 0; o < q.num_init; ++o) {
-    const float* v = q.init_obstacles + 3 * o;
-    F8 closest;
-    for (std::size_t slot = 0; slot < kLeafObstacleSlots; ++slot) {
-      F8 acc = {};
+  for (std::size_t o = 0; o < count; ++o, query += 3) {
+    F8 closest, acc, g2;
+    for (std::size_t box = 0; box < kBoxes; ++box) {
+      acc = F8{};
       for (std::size_t k = 0; k < 3; ++k) {
-        F8 x;
-        load(x, xyz + (3 * slot + k) * stride);
-        const F8 d = v[k] - x;
-        acc += d * d;
+        const std::size_t f = (k * kBoxes + box) * lane_stride;
+        if constexpr (kPoints) {
+          F8 x;
+          load(x, lo + f);
+          const F8 d = query[k] - x;
+          g2 = d * d;
+        } else {
+          box_gap2(lo + f, hi + f, query[k], g2);
+        }
+        acc += g2;
       }
-      closest = slot == 0 ? acc : (acc < closest ? acc : closest);
+      closest = box == 0 ? acc : (acc < closest ? acc : closest);
     }
     sqrt8(closest);
     sum += closest;
@@ -180,7 +203,10 @@ struct Scan {
   if (keep == 0) return;
   F8 own = {};
   const bool with_own = s.obstacles != nullptr && s.q.num_init > 0 && s.q.h2 > 0.0;
-  if (with_own) obstacle_roots8(s.q, s.obstacles->xyz + base, s.stride, own);
+  if (with_own) {
+    const float* xyz = s.obstacles->xyz + base;
+    closest_box_roots<true>(s.q.init_obstacles, s.q.num_init, xyz, xyz, s.stride, own);
+  }
   for (; keep != 0; keep &= keep - 1) {
     const auto i = static_cast<std::size_t>(__builtin_ctz(keep));
     double obstacle = s.q.obstacle_bound;
@@ -216,17 +242,6 @@ struct Scan {
 constexpr std::size_t kL = kNodeLanes;
 static_assert(kL == kGroup, "a node's lanes are one F8");
 
-// g2 = max(lo - x, x - hi, 0)^2 per lane.
-[[gnu::always_inline]] inline void box_gap2(const float* lo, const float* hi, float x, F8& g2) {
-  F8 l, h;
-  load(l, lo);
-  load(h, hi);
-  const F8 a = l - x, b = x - h, zero = {};
-  F8 g = a > b ? a : b;
-  g = g > zero ? g : zero;
-  g2 = g * g;
-}
-
 [[gnu::always_inline]] inline void config_roots(const NodeQuery& q, const float* fields,
                                                 float* root) {
   const std::size_t dim = 2 * q.m;
@@ -260,27 +275,14 @@ static_assert(kL == kGroup, "a node's lanes are one F8");
 
 [[gnu::always_inline]] inline void obstacle_roots(const NodeQuery& q, const float* fields,
                                                   float (*out)[kL]) {
-  constexpr std::size_t kBoxes = 4, kFrame = 2 * 3 * kBoxes;  // fields per frame
+  constexpr std::size_t kFrame = 2 * 3 * kBoxes;  // fields per frame: lo[3][4], hi[3][4]
   const float* query = q.obstacles;
   for (std::size_t frame = 0; frame < 2; ++frame) {
     const float* lo = fields + 4 * q.m * kL + frame * kFrame * kL;
-    const float* hi = lo + (kFrame / 2) * kL;
-    float* sum = out[frame];
-    for (std::size_t i = 0; i < kL; ++i) sum[i] = 0.0f;
-    for (std::size_t o = 0; o < q.num_obstacles[frame]; ++o, query += 3) {
-      F8 closest, acc, g2;
-      for (std::size_t box = 0; box < kBoxes; ++box) {
-        acc = F8{};
-        for (std::size_t k = 0; k < 3; ++k) {
-          const std::size_t f = k * kBoxes + box;
-          box_gap2(lo + f * kL, hi + f * kL, query[k], g2);
-          acc += g2;
-        }
-        closest = box == 0 ? acc : (acc < closest ? acc : closest);
-      }
-      sqrt8(closest);
-      for (std::size_t i = 0; i < kL; ++i) sum[i] += closest[i];
-    }
+    F8 sum;
+    closest_box_roots<false>(query, q.num_obstacles[frame], lo, lo + (kFrame / 2) * kL, kL, sum);
+    std::memcpy(out[frame], &sum, sizeof(sum));
+    query += 3 * q.num_obstacles[frame];
   }
 }
 

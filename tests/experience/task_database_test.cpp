@@ -354,7 +354,8 @@ TEST_F(TaskIndexTest, LeafScanOwnObstacleBoundsNeverDropWhatTheExactTestKeeps) {
       for (std::size_t k = 0; k < 3; ++k) {
         const double x = rng.uniform(-0.5, 0.5);
         task_xyz[t].push_back(x);
-        if (count[t] <= kLeafObstacleSlots) xyz[(3 * o + k) * len + t] = static_cast<float>(x);
+        if (count[t] <= kLeafObstacleSlots)
+          xyz[(k * kLeafObstacleSlots + o) * len + t] = static_cast<float>(x);
       }
   }
   std::vector<double> query_xyz;

@@ -78,8 +78,9 @@ struct LeafQuery {
   double h2, missing_cost, obstacle_rslack, obstacle_slack;
 };
 // A leaf block's init-frame obstacles, laid out as its embedding: axis k of slot s of task t at
-// xyz[(3 s + k) stride + t] (unused slots +inf), and each task's number of obstacles there
-// (beyond kLeafObstacleSlots the task gets no bound of its own).
+// xyz[(kLeafObstacleSlots k + s) stride + t] (axis-major, as a node's boxes; unused slots +inf),
+// and each task's number of obstacles there (beyond kLeafObstacleSlots the task gets no bound
+// of its own).
 inline constexpr std::size_t kLeafObstacleSlots = 4;
 struct LeafObstacles {
   const float* xyz;
