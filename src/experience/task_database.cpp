@@ -675,6 +675,16 @@ std::size_t TaskIndex::search(ConfigView c_init, ConfigView c_goal, const LocalO
              "task query: c_init has " << c_init.size() << " values, the space has nq = " << nq_);
   AGP_DEMAND(static_cast<int>(c_goal.size()) == nq_,
              "task query: c_goal has " << c_goal.size() << " values, the space has nq = " << nq_);
+  // A NaN would make every bound fail its comparisons and answer "no example" silently.
+  for (std::size_t i = 0; i < c_init.size(); ++i)
+    AGP_DEMAND(std::isfinite(c_init[i]) && std::isfinite(c_goal[i]),
+               "task query: coordinate " << i << " is not finite (c_init " << c_init[i]
+                                         << ", c_goal " << c_goal[i] << ")");
+  for (const auto* list : {&obstacles.init, &obstacles.goal})
+    for (const LocalObstacle& o : *list)
+      AGP_DEMAND(o.p_FO.allFinite(), "task query: obstacle '" << o.name << "' is at ("
+                                                              << o.p_FO.transpose()
+                                                              << "), not finite");
   Nearest best{out, k, 0, settings.max_distance};
   if (!records_.empty()) {
     // Query workspace: embedding (2m), then the obstacles flat (3 per obstacle).

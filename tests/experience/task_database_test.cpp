@@ -483,6 +483,13 @@ TEST_F(TaskIndexTest, FindsATaskAtDistanceZeroAndRejectsBadQueries) {
   EXPECT_EQ(index.pick(ConfigView(flipped.data(), 6), t.goal(), t.obstacles, {}).index, 57);
   const double five[5] = {};
   EXPECT_THROW(index.pick(ConfigView(five, 5), t.goal(), {}, {}), Error);
+  VecX nan_init = t.c_init;
+  nan_init[2] = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_THROW(index.pick(ConfigView(nan_init.data(), 6), t.goal(), {}, {}), Error);
+  LocalObstacles nan_obstacles = t.obstacles;
+  nan_obstacles.goal.push_back(LocalObstacle{});
+  nan_obstacles.goal.back().p_FO.x() = std::numeric_limits<double>::infinity();
+  EXPECT_THROW(index.pick(t.init(), t.goal(), nan_obstacles, {}), Error);
   std::vector<ExampleMatch> none;
   EXPECT_THROW(index.pick_nearest(t.init(), t.goal(), {}, {}, 0, none), Error);
   TaskRecord bad = tasks[0];
