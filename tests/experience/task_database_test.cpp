@@ -280,13 +280,19 @@ TEST_F(TaskIndexTest, LeafScanKeepsEveryTaskTheExactTestKeeps) {
   // the float threshold and returns every task with its exact bound b. With the limit placed
   // exactly at a task's (b + obstacle bound)(1 - slack) the task must pass, one ulp below it
   // it must not, and every other task passes iff the exact test says so, with the same bound.
+  // In the second round the odd tasks' ball blocks equal the query's (a ball gap of exactly 0):
+  // their whole distance is in the plain coordinates, which the scan tests first, alone.
   using task_index_detail::LeafScanIsa;
   Rng rng(11);
   const std::size_t plain = 3, balls = 1, m = plain + 4 * balls, stride = 64;
   std::vector<float> block, z;
   std::size_t checked = 0;
-  for (const double scale : {1.0, 1e-3, 1e4}) {
+  for (const double scale : {1.0, 1e-3, 1e4, 1.0}) {
     random_leaf(rng, m, stride, 2.0 * scale, block, z);
+    if (checked > 0 && scale == 1.0)  // the last round
+      for (std::size_t half = 0; half < 2; ++half)
+        for (std::size_t k = half * m + plain; k < (half + 1) * m; ++k)
+          for (std::size_t t = 1; t < stride; t += 2) block[k * stride + t] = z[k];
     for (const double obstacle_bound : {0.0, 0.7 * scale}) {
       task_index_detail::LeafQuery lq{
           z.data(), plain,   balls, m,   1.5, 1.0 - 1e-6, 1e-7 * scale, obstacle_bound,

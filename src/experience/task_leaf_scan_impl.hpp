@@ -1,0 +1,329 @@
+// The body of the leaf scan and the node scan (task_leaf_scan.cpp), included there twice: at
+// the x86-64 baseline in namespace `base`, and in namespace `avx2` inside a GCC target region
+// with AGP_LEAF_SCAN_AVX2 defined. No include guard and no includes of its own, so that nothing
+// shared with other translation units is compiled for AVX2 (the includer includes what it
+// needs before the region).
+// NOLINTBEGIN(llvm-header-guard)
+
+// Eight tasks at a time (GCC/Clang vector extensions: one AVX register, or two SSE2 ones on
+// the baseline), every coordinate of a group summed in registers in the order the scalar
+// formula gives: the same IEEE operations whatever the instruction set.
+using F8 = float __attribute__((vector_size(32)));
+constexpr std::size_t kGroup = 8;
+
+// (An out parameter: returning a 32-byte vector from a function built for the baseline would
+// change the ABI, which GCC rightly warns about.)
+template <class V>
+[[gnu::always_inline]] inline void load(V& v, const float* p) {
+  std::memcpy(&v, p, sizeof(v));
+}
+
+// Squared embedding gap of one half (0: c_init, 1: c_goal) to the query, of the task
+// (V = float) or the 8 tasks (V = F8) whose coordinate k is at p[k stride (+ i)]: the plain
+// coordinates in order, then each ball block with the closer sign. One body for both, so a
+// task's gaps do not depend on how it was grouped. The scan of 8 adds them in two stages
+// (add_plain_gap2, then add_ball_gap2): the same sums in the same order, and the partial sum
+// is a lower bound of the whole (the ball terms are >= 0, and a float sum never drops when a
+// term >= 0 is added).
+template <class V>
+[[gnu::always_inline]] inline void add_plain_gap2(const LeafQuery& q, const float* p,
+                                                  std::size_t stride, std::size_t half, V& gap2) {
+  const std::size_t k0 = half * q.m;
+  for (std::size_t k = k0; k < k0 + q.plain; ++k) {
+    V x;
+    load(x, p + k * stride);
+    const V d = q.z[k] - x;
+    gap2 += d * d;
+  }
+}
+template <class V>
+[[gnu::always_inline]] inline void add_ball_gap2(const LeafQuery& q, const float* p,
+                                                 std::size_t stride, std::size_t half, V& gap2) {
+  const std::size_t k0 = half * q.m;
+  for (std::size_t ball = 0; ball < q.balls; ++ball) {
+    V pos = {}, neg = {};
+    const std::size_t kb = k0 + q.plain + 4 * ball;
+    for (std::size_t k = kb; k < kb + 4; ++k) {
+      V x;
+      load(x, p + k * stride);
+      const V d = q.z[k] - x, e = q.z[k] + x;
+      pos += d * d;
+      neg += e * e;
+    }
+    gap2 += neg < pos ? neg : pos;
+  }
+}
+template <class V>
+[[gnu::always_inline]] inline void half_gap2(const LeafQuery& q, const float* p, std::size_t stride,
+                                             std::size_t half, V& gap2) {
+  gap2 = V{};
+  add_plain_gap2(q, p, stride, half, gap2);
+  add_ball_gap2(q, p, stride, half, gap2);
+}
+
+// v = sqrt(v) per lane (one vector square root under AVX; IEEE either way).
+[[gnu::always_inline]] inline void sqrt8(F8& v) {
+  for (std::size_t i = 0; i < kGroup; ++i) v[i] = std::sqrt(v[i]);
+}
+
+// The float value of |g_init| + |g_goal| above which a task surely fails the exact test of
+// candidates() (+inf: no such value is safe to use). The exact test, as a function of the
+// double sum S of the roots, only grows with S (every rounding is monotone, h1 and the factors
+// are positive): s0 is its root with margins (1e-4 relative, 1e-9 of the magnitudes involved)
+// far above the double roundings of both the root and the test; a float sum exceeds the
+// double one by less than 2^-22 relative (three float roundings), hence the 2^-20.
+float reject_above(const LeafQuery& q) {
+  constexpr float kNever = std::numeric_limits<float>::infinity();
+  constexpr double kInvRel = 1.0 / (1.0 - kBoundRelativeSlack);
+  if (!(q.h1 > 0.0) || !(q.one_minus_rslack > 0.0)) return kNever;
+  const double inv = 1.0 / (q.h1 * q.one_minus_rslack);  // one division per leaf
+  const double root = (q.limit * kInvRel - q.obstacle_bound + q.two_slack * q.h1) * inv;
+  const double scale =
+      (std::abs(q.limit) + std::abs(q.obstacle_bound) + std::abs(q.two_slack) * q.h1) * inv;
+  const double s0 = root + 1e-4 * std::abs(root) + 1e-9 * scale;
+  if (!(s0 < std::numeric_limits<double>::infinity()) || s0 != s0) return kNever;
+  if (s0 <= 0.0) return 0.0f;  // only tasks at distance 0 can pass: the exact test decides
+  const double t = s0 * (1.0 + 0x1p-19);  // >= s0 / (1 - 2^-20)
+  const float f = static_cast<float>(t);
+  // The next float up (f is positive; +inf stays: it is never below t).
+  return static_cast<double>(f) < t ? std::bit_cast<float>(std::bit_cast<std::uint32_t>(f) + 1u)
+                                    : f;
+}
+
+// The exact test, in double, of a task the float root did not reject (`obstacle`: a lower
+// bound of its obstacle part, at least the leaf's).
+[[gnu::always_inline]] inline void consider(const LeafQuery& q, std::size_t t, float g_init,
+                                            float g_goal, double obstacle, std::uint32_t* index,
+                                            double* bound, std::size_t& count) {
+  const double b =
+      q.h1 * ((std::sqrt(static_cast<double>(g_init)) + std::sqrt(static_cast<double>(g_goal))) *
+                  q.one_minus_rslack -
+              q.two_slack);
+  if ((b + obstacle) * (1.0 - kBoundRelativeSlack) > q.limit) return;
+  index[count] = static_cast<std::uint32_t>(t);
+  bound[count] = b;
+  ++count;
+}
+
+// Lanes i >= from of v <= x, as bits.
+[[gnu::always_inline]] inline unsigned lanes_at_most(const F8& v, float x, std::size_t from) {
+#if defined(AGP_LEAF_SCAN_AVX2)
+  __m256 a;
+  std::memcpy(&a, &v, sizeof(a));
+  const auto bits =
+      static_cast<unsigned>(_mm256_movemask_ps(_mm256_cmp_ps(a, _mm256_set1_ps(x), _CMP_LE_OQ)));
+#elif defined(AGP_LEAF_SCAN_X86)
+  __m128 lo, hi;
+  std::memcpy(&lo, &v, sizeof(lo));
+  std::memcpy(&hi, reinterpret_cast<const char*>(&v) + sizeof(lo), sizeof(hi));
+  const __m128 t = _mm_set1_ps(x);
+  const auto bits = static_cast<unsigned>(_mm_movemask_ps(_mm_cmple_ps(lo, t)) |
+                                          (_mm_movemask_ps(_mm_cmple_ps(hi, t)) << 4));
+#else
+  unsigned bits = 0;
+  for (std::size_t i = 0; i < kGroup; ++i) bits |= (v[i] <= x ? 1u : 0u) << i;
+#endif
+  return bits & (0xffu << from);
+}
+
+// g2 = max(lo - x, x - hi, 0)^2 per lane.
+[[gnu::always_inline]] inline void box_gap2(const float* lo, const float* hi, float x, F8& g2) {
+  F8 l, h;
+  load(l, lo);
+  load(h, hi);
+  const F8 a = l - x, b = x - h, zero = {};
+  F8 g = a > b ? a : b;
+  g = g > zero ? g : zero;
+  g2 = g * g;
+}
+
+// Per lane, the float sum over `count` query obstacles (xyz) of the root of the smallest
+// squared gap to 4 boxes, axis k of box j at lo / hi[(4 k + j) lane_stride] (unused boxes
+// empty or at +inf): a lower bound of obstacle_term over the obstacles they cover, but for
+// float rounding. Shared by the node scan (the boxes of a frame per lane) and, with kPoints,
+// the leaf scan (a task's own obstacles per lane, boxes of one point: hi is lo, and the gap
+// is the plain difference, the same value for one subtraction instead of four operations).
+constexpr std::size_t kBoxes = 4;
+static_assert(kBoxes == kLeafObstacleSlots, "a task's obstacle slots are scanned as boxes");
+template <bool kPoints>
+[[gnu::always_inline]] inline void closest_box_roots(const float* query, std::size_t count,
+                                                     const float* lo, const float* hi,
+                                                     std::size_t lane_stride, F8& sum) {
+  sum = F8{};
+  for (std::size_t o = 0; o < count; ++o, query += 3) {
+    F8 closest, acc, g2;
+    for (std::size_t box = 0; box < kBoxes; ++box) {
+      acc = F8{};
+      for (std::size_t k = 0; k < 3; ++k) {
+        const std::size_t f = (k * kBoxes + box) * lane_stride;
+        if constexpr (kPoints) {
+          F8 x;
+          load(x, lo + f);
+          const F8 d = query[k] - x;
+          g2 = d * d;
+        } else {
+          box_gap2(lo + f, hi + f, query[k], g2);
+        }
+        acc += g2;
+      }
+      closest = box == 0 ? acc : (acc < closest ? acc : closest);
+    }
+    sqrt8(closest);
+    sum += closest;
+  }
+}
+
+// A task's own init-frame obstacle bound (h2 times a lower bound of obstacle_term over that
+// frame, slackened as a node's), or 0 when it has more obstacles there than slots.
+[[gnu::always_inline]] inline double own_obstacle_bound(const LeafQuery& q, std::uint8_t count,
+                                                        float root_sum) {
+  const auto n = static_cast<double>(q.num_init);
+  if (count == 0) return q.h2 * q.missing_cost * n;
+  if (count > kLeafObstacleSlots) return 0.0;
+  return q.h2 * (static_cast<double>(root_sum) * (1.0 - q.obstacle_rslack) - q.obstacle_slack * n);
+}
+
+// The 8 tasks from `base`, those from base + from on, in two stages: a lane whose sum of roots
+// over the coordinates read so far exceeds the threshold fails (the whole sum is at least as
+// large), and when every lane does, the group's other rows are never read. Without ball
+// joints the first stage is the init half (the float sum of two roots is at least either);
+// with them it is the plain coordinates of both halves, whose bound rejects far more groups
+// (on the humanoid's uniform workload 72 % against the init half's 30 %, for 10 of the 18
+// rows), then the ball blocks. The tasks' own obstacle bounds only for a group some task of
+// which passes the rest.
+// The lanes i >= from whose float sum of the two halves' roots of gap2 is at most `reject`.
+[[gnu::always_inline]] inline unsigned passing(const F8 (&gap2)[2], float reject,
+                                               std::size_t from) {
+  F8 root[2] = {gap2[0], gap2[1]};
+  sqrt8(root[0]);
+  sqrt8(root[1]);
+  return lanes_at_most(root[0] + root[1], reject, from);
+}
+
+struct Scan {
+  const LeafQuery& q;
+  const float* block;
+  const LeafObstacles* obstacles;
+  std::size_t stride;
+  float reject;
+  std::uint32_t* index;
+  double* bound;
+  std::size_t count;
+};
+[[gnu::always_inline]] inline void group(Scan& s, std::size_t base, std::size_t from) {
+  const float* p = s.block + base;
+  F8 gap2[2] = {};
+  if (s.q.balls == 0) {
+    // The init half alone first.
+    add_plain_gap2(s.q, p, s.stride, 0, gap2[0]);
+    F8 root = gap2[0];
+    sqrt8(root);
+    if (lanes_at_most(root, s.reject, from) == 0) return;
+    add_plain_gap2(s.q, p, s.stride, 1, gap2[1]);
+  } else {
+    // The plain coordinates of both halves first, then the ball blocks.
+    for (std::size_t h = 0; h < 2; ++h) add_plain_gap2(s.q, p, s.stride, h, gap2[h]);
+    if (passing(gap2, s.reject, from) == 0) return;
+    for (std::size_t h = 0; h < 2; ++h) add_ball_gap2(s.q, p, s.stride, h, gap2[h]);
+  }
+  unsigned keep = passing(gap2, s.reject, from);
+  if (keep == 0) return;
+  F8 own = {};
+  const bool with_own = s.obstacles != nullptr && s.q.num_init > 0 && s.q.h2 > 0.0;
+  if (with_own) {
+    const float* xyz = s.obstacles->xyz + base;
+    closest_box_roots<true>(s.q.init_obstacles, s.q.num_init, xyz, xyz, s.stride, own);
+  }
+  for (; keep != 0; keep &= keep - 1) {
+    const auto i = static_cast<std::size_t>(__builtin_ctz(keep));
+    double obstacle = s.q.obstacle_bound;
+    if (with_own)
+      obstacle = std::max(obstacle, own_obstacle_bound(s.q, s.obstacles->count[base + i], own[i]));
+    consider(s.q, base + i, gap2[0][i], gap2[1][i], obstacle, s.index, s.bound, s.count);
+  }
+}
+
+[[gnu::always_inline]] inline std::size_t candidates(const LeafQuery& q, const float* block,
+                                                     const LeafObstacles* obstacles,
+                                                     std::size_t stride, std::size_t len,
+                                                     std::uint32_t* index, double* bound) {
+  Scan s{q, block, obstacles, stride, reject_above(q), index, bound, 0};
+  std::size_t t0 = 0;
+  for (; t0 + kGroup <= len; t0 += kGroup) group(s, t0, 0);
+  if (t0 < len && len >= kGroup) {
+    group(s, len - kGroup, t0 - (len - kGroup));  // the last 8, less those already taken
+  } else {
+    for (; t0 < len; ++t0) {  // fewer than 8 in all: no own obstacle bounds
+      float gap2[2];
+      half_gap2(q, block + t0, stride, 0, gap2[0]);
+      half_gap2(q, block + t0, stride, 1, gap2[1]);
+      if (std::sqrt(gap2[0]) + std::sqrt(gap2[1]) <= s.reject)
+        consider(q, t0, gap2[0], gap2[1], q.obstacle_bound, index, bound, s.count);
+    }
+  }
+  return s.count;
+}
+
+// The node scan (task_database.hpp): the 8 lanes as one F8 (one AVX register, two SSE2 ones
+// on the baseline), operations and order as the scalar formula's, lane by lane.
+constexpr std::size_t kL = kNodeLanes;
+static_assert(kL == kGroup, "a node's lanes are one F8");
+
+[[gnu::always_inline]] inline void config_roots(const NodeQuery& q, const float* fields,
+                                                float* root) {
+  const std::size_t dim = 2 * q.m;
+  const float* lo = fields;
+  const float* hi = fields + dim * kL;
+  F8 r[2];
+  for (std::size_t half = 0; half < 2; ++half) {
+    F8 a = {}, g2;
+    const std::size_t k0 = half * q.m;
+    for (std::size_t k = k0; k < k0 + q.plain; ++k) {
+      box_gap2(lo + k * kL, hi + k * kL, q.z[k], g2);
+      a += g2;
+    }
+    for (std::size_t ball = 0; ball < q.balls; ++ball) {  // either sign: the closer
+      F8 pos = {}, neg = {};
+      const std::size_t kb = k0 + q.plain + 4 * ball;
+      for (std::size_t k = kb; k < kb + 4; ++k) {
+        box_gap2(lo + k * kL, hi + k * kL, q.z[k], g2);
+        pos += g2;
+        box_gap2(lo + k * kL, hi + k * kL, -q.z[k], g2);
+        neg += g2;
+      }
+      a += neg < pos ? neg : pos;
+    }
+    sqrt8(a);
+    r[half] = a;
+  }
+  const F8 sum = r[0] + r[1];
+  std::memcpy(root, &sum, sizeof(sum));
+}
+
+[[gnu::always_inline]] inline void obstacle_roots(const NodeQuery& q, const float* fields,
+                                                  float (*out)[kL]) {
+  constexpr std::size_t kFrame = 2 * 3 * kBoxes;  // fields per frame: lo[3][4], hi[3][4]
+  const float* query = q.obstacles;
+  for (std::size_t frame = 0; frame < 2; ++frame) {
+    const float* lo = fields + 4 * q.m * kL + frame * kFrame * kL;
+    F8 sum;
+    closest_box_roots<false>(query, q.num_obstacles[frame], lo, lo + (kFrame / 2) * kL, kL, sum);
+    std::memcpy(out[frame], &sum, sizeof(sum));
+    query += 3 * q.num_obstacles[frame];
+  }
+}
+
+// The entry points of this instruction set.
+std::size_t candidates_entry(const LeafQuery& q, const float* block, const LeafObstacles* obstacles,
+                             std::size_t stride, std::size_t len, std::uint32_t* index,
+                             double* bound) {
+  return candidates(q, block, obstacles, stride, len, index, bound);
+}
+void config_roots_entry(const NodeQuery& q, const float* fields, float* root) {
+  config_roots(q, fields, root);
+}
+void obstacle_roots_entry(const NodeQuery& q, const float* fields, float (*out)[kL]) {
+  obstacle_roots(q, fields, out);
+}
+
+// NOLINTEND(llvm-header-guard)
