@@ -113,7 +113,8 @@ void extend_boxes(const std::vector<LocalObstacle>& list, Boxes& b, int max_boxe
 // in each frame (the frame origin when there are none), so that tasks whose obstacles sit in
 // similar places share subtrees and the per-node obstacle boxes stay tight.
 constexpr std::size_t kFeatureDims = 6;
-constexpr double kFeatureWeight = 0.25;  // see build_node
+constexpr double kFeatureWeight = 0.25;    // see build_node
+constexpr double kBallSplitWeight = 0.75;  // see build_node
 void obstacle_features(const LocalObstacles& o, double* f) {
   for (int frame = 0; frame < 2; ++frame) {
     const std::vector<LocalObstacle>& list = frame == 0 ? o.init : o.goal;
@@ -402,13 +403,19 @@ void TaskIndex::build_node(int id, std::vector<std::uint32_t>& order,
   // h1 per unit of embedding and kFeatureWeight h2 per metre of obstacle centroid (a split of
   // the centroid tightens the per-name obstacle boxes far less than h2 times its width: with
   // the full h2 the humanoid benchmarks scanned up to 1.8x more tasks; features still split
-  // tasks whose configurations coincide).
+  // tasks whose configurations coincide). A ball block's coordinates count kBallSplitWeight of
+  // their width: a box gap of a ball block is the smaller of those to +q and -q, so a split of
+  // one of its coordinates tightens the bound less than a plain coordinate's of the same width
+  // (at 0.75 the humanoid benchmarks scan 12-15 % fewer tasks with static and with moving
+  // obstacles at 10^4 and 10^5, and 2 % more in the uniform worst case; 0.6 and 0.85 did no
+  // better, docs/agp.md).
   const TaskComparisonSettings defaults;
   std::size_t axis = 0;
   bool on_feature = false;
   double widest = -1.0;
   for (std::size_t k = 0; k < dim; ++k) {
-    const double w = defaults.h1 * (box_hi[k] - box_lo[k]);
+    const bool ball = k % static_cast<std::size_t>(m_) >= static_cast<std::size_t>(plain_);
+    const double w = defaults.h1 * (box_hi[k] - box_lo[k]) * (ball ? kBallSplitWeight : 1.0);
     if (w > widest) {
       widest = w;
       axis = k;
