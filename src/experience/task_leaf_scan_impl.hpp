@@ -3,7 +3,6 @@
 // with AGP_LEAF_SCAN_AVX2 defined. No include guard and no includes of its own, so that nothing
 // shared with other translation units is compiled for AVX2 (the includer includes what it
 // needs before the region).
-// NOLINTBEGIN(llvm-header-guard)
 
 // Eight tasks at a time (GCC/Clang vector extensions: one AVX register, or two SSE2 ones on
 // the baseline), every coordinate of a group summed in registers in the order the scalar
@@ -325,5 +324,3 @@ void config_roots_entry(const NodeQuery& q, const float* fields, float* root) {
 void obstacle_roots_entry(const NodeQuery& q, const float* fields, float (*out)[kL]) {
   obstacle_roots(q, fields, out);
 }
-
-// NOLINTEND(llvm-header-guard)
