@@ -225,7 +225,7 @@ void TaskIndex::clear() {
   node_obstacle_f_.clear();
   wide_.clear();
   wide_f_.clear();
-  point_f_.clear();
+  point_h_.clear();
   leaf_obstacle_f_.clear();
   leaf_obstacle_count_.clear();
   max_abs_ = 0.0;
@@ -254,7 +254,7 @@ void TaskIndex::rebuild() {
   wide_f_.clear();
   tree_.clear();
   tail_.clear();
-  point_f_.clear();
+  point_h_.clear();
   leaf_obstacle_f_.clear();
   leaf_obstacle_count_.clear();
   max_abs_ = 0.0;
@@ -278,17 +278,25 @@ void TaskIndex::rebuild() {
   // One contiguous block per leaf, coordinate-major inside it (coordinate k of slot i of the
   // leaf [begin, end) at begin * dim + k * (end - begin) + i - begin): a leaf's scan reads one
   // run of memory, which the hardware prefetcher follows, instead of 2m short runs n apart.
-  point_f_.assign(static_cast<std::size_t>(n) * dim, 0.0f);
+  // In binary16: half the bytes of floats, the query being bound by its cache misses (the
+  // rounding, below 2^-11 relative, goes into the scan's slack; docs/agp.md).
   max_abs_ = 0.0;
+  for (const double x : tree_.point) max_abs_ = std::max(max_abs_, std::abs(x));
+  leaf_scale_ = 1.0;
+  while (max_abs_ / leaf_scale_ > 0x1p14) leaf_scale_ *= 2.0;
+  // |x / s - half(float(x / s))| <= (2^-11 + 2^-22) |x / s| + 2^-24 (float, then half, each to
+  // nearest; 2^-24: the subnormal halves' spacing), over m coordinates times sqrt(m).
+  half_slack_ = std::sqrt(static_cast<double>(m_)) *
+                ((max_abs_ / leaf_scale_) * (0x1p-11 + 0x1p-22) + 0x1p-24);
+  point_h_.assign(static_cast<std::size_t>(n) * dim, 0);
   for (const Node& node : nodes_) {
     if (node.left >= 0) continue;
     const std::size_t len = node.end - node.begin;
-    float* block = point_f_.data() + static_cast<std::size_t>(node.begin) * dim;
+    std::uint16_t* block = point_h_.data() + static_cast<std::size_t>(node.begin) * dim;
     for (std::size_t i = 0; i < len; ++i)
       for (std::size_t k = 0; k < dim; ++k) {
-        const double x = tree_.point[(node.begin + i) * dim + k];
-        max_abs_ = std::max(max_abs_, std::abs(x));
-        block[k * len + i] = static_cast<float>(x);
+        const double x = tree_.point[(node.begin + i) * dim + k] / leaf_scale_;
+        block[k * len + i] = task_index_detail::to_half(static_cast<float>(x));
       }
   }
   // Each leaf's init-frame obstacles, laid out as its block (task_index_detail::LeafObstacles).
@@ -324,6 +332,7 @@ void TaskIndex::rebuild() {
 struct TaskIndex::Query {
   const double* z;
   const float* z_f;     // z as floats
+  const float* z_leaf;  // z / leaf_scale_ as floats (the leaf blocks' units)
   double float_slack;   // absolute slack of the float bound of one configuration half
   double float_rslack;  // its relative slack
   ConfigView c_init, c_goal;
@@ -614,15 +623,17 @@ void TaskIndex::scan_leaf(std::uint32_t begin, std::uint32_t end, double obstacl
                           const Query& q, Nearest& best) const {
   using task_index_detail::kMaxLeafChunk;
   const std::size_t n = end - begin;  // the leaf's block (see rebuild())
-  const float* block = point_f_.data() + static_cast<std::size_t>(begin) * 2 * m_;
+  const std::uint16_t* block = point_h_.data() + static_cast<std::size_t>(begin) * 2 * m_;
   const TaskComparisonSettings& s = *q.settings;
-  task_index_detail::LeafQuery lq{q.z_f,
+  // The block's units are 1 / leaf_scale_: so are the query's (z_leaf) and the slack, and h1
+  // takes the scale back.
+  task_index_detail::LeafQuery lq{q.z_leaf,
                                   static_cast<std::size_t>(plain_),
                                   static_cast<std::size_t>(balls_),
                                   static_cast<std::size_t>(m_),
-                                  s.h1,
+                                  s.h1 * leaf_scale_,
                                   1.0 - q.float_rslack,
-                                  2.0 * q.float_slack,
+                                  2.0 * (q.float_slack / leaf_scale_ + half_slack_),
                                   obstacle_bound,
                                   0.0,
                                   q.obstacles_f,
@@ -722,8 +733,15 @@ std::size_t TaskIndex::search(ConfigView c_init, ConfigView c_goal, const LocalO
       obstacle_abs = std::max(obstacle_abs, std::abs(work[j]));
     const double obstacle_slack = std::sqrt(3.0) * obstacle_abs * 0x1p-21 + 1e-9;
     const double obstacle_rslack = static_cast<double>(num_obstacles + 8) * 0x1p-22 + 1e-6;
+    // The leaf blocks' units (rebuild()): the query divided by the same power of two.
+    std::vector<float> z_leaf;
+    if (leaf_scale_ != 1.0) {
+      z_leaf.resize(dim);
+      for (std::size_t j = 0; j < dim; ++j) z_leaf[j] = static_cast<float>(work[j] / leaf_scale_);
+    }
     const Query q{work.data(),
                   work_f.data(),
+                  leaf_scale_ != 1.0 ? z_leaf.data() : work_f.data(),
                   float_slack,
                   float_rslack,
                   c_init,

@@ -35,13 +35,26 @@
 namespace agp::task_index_detail {
 namespace {
 
+// binary16 to float, exact (every half is a float): subnormals scaled by 2^-24, the rest
+// rebiased (exponent 15 -> 127); infinities and NaNs kept.
+[[gnu::always_inline]] inline float half_to_float(std::uint16_t h) {
+  const std::uint32_t sign = static_cast<std::uint32_t>(h & 0x8000u) << 16;
+  const std::uint32_t e = (h >> 10) & 0x1fu, m = h & 0x3ffu;
+  if (e == 0) {
+    const float v = static_cast<float>(m) * 0x1p-24f;
+    return sign != 0 ? -v : v;
+  }
+  if (e == 31) return std::bit_cast<float>(sign | 0x7f800000u | (m << 13));
+  return std::bit_cast<float>(sign | ((e + 112u) << 23) | (m << 13));
+}
+
 namespace base {
 #include "task_leaf_scan_impl.hpp"
 }  // namespace base
 
 #ifdef AGP_LEAF_SCAN_X86
 #pragma GCC push_options
-#pragma GCC target("avx2")
+#pragma GCC target("avx2,f16c")
 #define AGP_LEAF_SCAN_AVX2 1
 namespace avx2 {
 #include "task_leaf_scan_impl.hpp"
@@ -56,7 +69,7 @@ LeafScanIsa best_leaf_scan_isa() {
   static const LeafScanIsa isa = [] {
 #ifdef AGP_LEAF_SCAN_X86
     __builtin_cpu_init();
-    if (__builtin_cpu_supports("avx2")) return LeafScanIsa::kAvx2;
+    if (__builtin_cpu_supports("avx2") && __builtin_cpu_supports("f16c")) return LeafScanIsa::kAvx2;
 #endif
     return LeafScanIsa::kBase;
   }();
@@ -67,7 +80,29 @@ bool leaf_scan_isa_available(LeafScanIsa isa) {
   return static_cast<int>(isa) <= static_cast<int>(best_leaf_scan_isa());  // kBase is 0
 }
 
-std::size_t leaf_candidates(LeafScanIsa isa, const LeafQuery& q, const float* block,
+std::uint16_t to_half(float x) {
+  const std::uint32_t f = std::bit_cast<std::uint32_t>(x);
+  const auto sign = static_cast<std::uint16_t>((f >> 16) & 0x8000u);
+  const std::uint32_t a = f & 0x7fffffffu;
+  if (a > 0x7f800000u) return static_cast<std::uint16_t>(sign | 0x7e00u);   // NaN
+  if (a >= 0x477ff000u) return static_cast<std::uint16_t>(sign | 0x7c00u);  // rounds past 65504
+  if (a < 0x38800000u) {
+    // Below 2^-14: a subnormal half, a multiple of 2^-24 (the product is exact, the rounding
+    // to an integer is to nearest, ties to even; 2^-14 itself may come out, as 0x400).
+    const float scaled = std::bit_cast<float>(a) * 0x1p24f;
+    return static_cast<std::uint16_t>(sign | static_cast<std::uint32_t>(std::nearbyint(scaled)));
+  }
+  // Normal: rebias the exponent (127 -> 15) and round the 13 dropped bits to nearest, ties to
+  // even (a carry into the exponent is the correct result).
+  const std::uint32_t odd = (a >> 13) & 1u;
+  return static_cast<std::uint16_t>(sign | ((a - (112u << 23) + 0xfffu + odd) >> 13));
+}
+
+float from_half(std::uint16_t h) {
+  return half_to_float(h);
+}
+
+std::size_t leaf_candidates(LeafScanIsa isa, const LeafQuery& q, const std::uint16_t* block,
                             const LeafObstacles* obstacles, std::size_t stride, std::size_t len,
                             std::uint32_t* index, double* bound) {
   AGP_DEBUG_ASSERT(len <= kMaxLeafChunk, "leaf chunk of " << len << " tasks");

@@ -16,6 +16,19 @@ template <class V>
 [[gnu::always_inline]] inline void load(V& v, const float* p) {
   std::memcpy(&v, p, sizeof(v));
 }
+// The leaf blocks' binary16 values, 8 at a time or one (exact conversions: the same floats in
+// both builds).
+[[gnu::always_inline]] inline void load(F8& v, const std::uint16_t* p) {
+#if defined(AGP_LEAF_SCAN_AVX2)
+  const __m256 x = _mm256_cvtph_ps(_mm_loadu_si128(reinterpret_cast<const __m128i*>(p)));
+  std::memcpy(&v, &x, sizeof(v));
+#else
+  for (std::size_t i = 0; i < kGroup; ++i) v[i] = half_to_float(p[i]);
+#endif
+}
+[[gnu::always_inline]] inline void load(float& v, const std::uint16_t* p) {
+  v = half_to_float(*p);
+}
 
 // Squared embedding gap of one half (0: c_init, 1: c_goal) to the query, of the task
 // (V = float) or the 8 tasks (V = F8) whose coordinate k is at p[k stride (+ i)]: the plain
@@ -25,7 +38,7 @@ template <class V>
 // is a lower bound of the whole (the ball terms are >= 0, and a float sum never drops when a
 // term >= 0 is added).
 template <class V>
-[[gnu::always_inline]] inline void add_plain_gap2(const LeafQuery& q, const float* p,
+[[gnu::always_inline]] inline void add_plain_gap2(const LeafQuery& q, const std::uint16_t* p,
                                                   std::size_t stride, std::size_t half, V& gap2) {
   const std::size_t k0 = half * q.m;
   for (std::size_t k = k0; k < k0 + q.plain; ++k) {
@@ -36,7 +49,7 @@ template <class V>
   }
 }
 template <class V>
-[[gnu::always_inline]] inline void add_ball_gap2(const LeafQuery& q, const float* p,
+[[gnu::always_inline]] inline void add_ball_gap2(const LeafQuery& q, const std::uint16_t* p,
                                                  std::size_t stride, std::size_t half, V& gap2) {
   const std::size_t k0 = half * q.m;
   for (std::size_t ball = 0; ball < q.balls; ++ball) {
@@ -53,8 +66,8 @@ template <class V>
   }
 }
 template <class V>
-[[gnu::always_inline]] inline void half_gap2(const LeafQuery& q, const float* p, std::size_t stride,
-                                             std::size_t half, V& gap2) {
+[[gnu::always_inline]] inline void half_gap2(const LeafQuery& q, const std::uint16_t* p,
+                                             std::size_t stride, std::size_t half, V& gap2) {
   gap2 = V{};
   add_plain_gap2(q, p, stride, half, gap2);
   add_ball_gap2(q, p, stride, half, gap2);
@@ -201,7 +214,7 @@ template <bool kPoints>
 
 struct Scan {
   const LeafQuery& q;
-  const float* block;
+  const std::uint16_t* block;
   const LeafObstacles* obstacles;
   std::size_t stride;
   float reject;
@@ -210,7 +223,7 @@ struct Scan {
   std::size_t count;
 };
 [[gnu::always_inline]] inline void group(Scan& s, std::size_t base, std::size_t from) {
-  const float* p = s.block + base;
+  const std::uint16_t* p = s.block + base;
   F8 gap2[2] = {};
   if (s.q.balls == 0) {
     // The init half alone first.
@@ -242,7 +255,7 @@ struct Scan {
   }
 }
 
-[[gnu::always_inline]] inline std::size_t candidates(const LeafQuery& q, const float* block,
+[[gnu::always_inline]] inline std::size_t candidates(const LeafQuery& q, const std::uint16_t* block,
                                                      const LeafObstacles* obstacles,
                                                      std::size_t stride, std::size_t len,
                                                      std::uint32_t* index, double* bound) {
@@ -313,9 +326,9 @@ static_assert(kL == kGroup, "a node's lanes are one F8");
 }
 
 // The entry points of this instruction set.
-std::size_t candidates_entry(const LeafQuery& q, const float* block, const LeafObstacles* obstacles,
-                             std::size_t stride, std::size_t len, std::uint32_t* index,
-                             double* bound) {
+std::size_t candidates_entry(const LeafQuery& q, const std::uint16_t* block,
+                             const LeafObstacles* obstacles, std::size_t stride, std::size_t len,
+                             std::uint32_t* index, double* bound) {
   return candidates(q, block, obstacles, stride, len, index, bound);
 }
 void config_roots_entry(const NodeQuery& q, const float* fields, float* root) {

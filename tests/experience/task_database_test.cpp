@@ -7,6 +7,9 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <bit>
+#include <cmath>
+#include <cstdint>
 #include <filesystem>
 #include <fstream>
 #include <limits>
@@ -16,6 +19,11 @@
 #include "agp/core/error.hpp"
 #include "agp/experience/task_database.hpp"
 #include "experience_test_util.hpp"
+
+#if defined(__x86_64__) && defined(__GNUC__)
+#include <immintrin.h>
+#define AGP_TEST_F16C 1
+#endif
 
 namespace agp {
 namespace {
@@ -200,12 +208,92 @@ TEST_F(TaskIndexTest, AnswersExactlyAsTheLinearScan) {
   EXPECT_LT(evaluated / queries, tasks.size() / 5) << "mean evaluated " << evaluated / queries;
 }
 
-// A leaf block of 2m rows of `stride` floats and a query embedding, uniform in [-r, r].
-void random_leaf(Rng& rng, std::size_t m, std::size_t stride, double r, std::vector<float>& block,
-                 std::vector<float>& z) {
+// The CPU's F16C conversions, where it has them (the second computation of the test below).
+#ifdef AGP_TEST_F16C
+__attribute__((target("f16c"))) float f16c_to_float(std::uint16_t h) {
+  return _cvtsh_ss(h);
+}
+__attribute__((target("f16c"))) std::uint16_t f16c_to_half(float x) {
+  return _cvtss_sh(x, _MM_FROUND_TO_NEAREST_INT);
+}
+bool have_f16c() {
+  return __builtin_cpu_supports("f16c");
+}
+#else
+float f16c_to_float(std::uint16_t) {
+  return 0.0f;
+}
+std::uint16_t f16c_to_half(float) {
+  return 0;
+}
+bool have_f16c() {
+  return false;
+}
+#endif
+
+TEST(HalfPrecision, ConversionsAgreeWithTheHardwareAndBoundTheRounding) {
+  // The leaf blocks' binary16 (task_index_detail::to_half / from_half), against the CPU's F16C
+  // instructions where it has them, and on their own: every half round-trips, and rounding a
+  // float moves it by at most half a half's ulp (2^-11 relative, 2^-25 below 2^-14).
+  using task_index_detail::from_half;
+  using task_index_detail::to_half;
+  const bool hw = have_f16c();
+  for (std::uint32_t h = 0; h <= 0xffff; ++h) {
+    const auto b = static_cast<std::uint16_t>(h);
+    const float x = from_half(b);
+    if (std::isnan(x)) {
+      EXPECT_EQ(b & 0x7c00, 0x7c00) << std::hex << h;
+      continue;
+    }
+    EXPECT_EQ(to_half(x), b) << std::hex << h;  // exact, so it comes back
+    if (hw) {
+      EXPECT_EQ(std::bit_cast<std::uint32_t>(x), std::bit_cast<std::uint32_t>(f16c_to_float(b)))
+          << std::hex << h;
+    }
+  }
+  Rng rng(23);
+  std::size_t compared = 0;
+  for (int i = 0; i < 200000; ++i) {
+    // Magnitudes from 2^-30 to 2^17 (subnormal halves, normal ones, past the largest), the
+    // midpoints between halves (ties) and their neighbours.
+    float x = static_cast<float>(
+        std::ldexp(rng.uniform(1.0, 2.0), static_cast<int>(rng.uniform_index(48)) - 30));
+    if (i % 3 == 0) {
+      const float lo = from_half(to_half(x));
+      const float hi = from_half(static_cast<std::uint16_t>(to_half(lo) + 1));
+      x = std::isfinite(hi) ? lo + (hi - lo) / 2 : lo;  // a tie, exact in float
+      if (i % 2 == 0) x = std::nextafter(x, 1e30f);
+    }
+    if (i % 5 == 0) x = -x;
+    const float r = from_half(to_half(x));
+    if (std::abs(x) < 65504.0f) {
+      EXPECT_LE(std::abs(r - x), std::abs(x) * 0x1p-11f + 0x1p-25f) << x;
+    }
+    if (hw) {
+      EXPECT_EQ(to_half(x), f16c_to_half(x)) << x;
+      ++compared;
+    }
+  }
+  for (const float x : {0.0f, -0.0f, 65504.0f, 65519.99f, 65520.0f, 1e6f, 0x1p-14f, 0x1p-24f,
+                        0x1p-25f, 0x1.8p-25f, 0x1p-26f}) {
+    if (hw) {
+      EXPECT_EQ(to_half(x), f16c_to_half(x)) << x;
+    }
+  }
+  EXPECT_EQ(to_half(1e6f), 0x7c00);  // past the largest half: infinity
+  EXPECT_EQ(to_half(0x1p-14f), 0x0400);
+  if (hw) {
+    EXPECT_EQ(compared, 200000u);
+  }
+}
+
+// A leaf block of 2m rows of `stride` binary16 values and a query embedding, uniform in [-r, r].
+void random_leaf(Rng& rng, std::size_t m, std::size_t stride, double r,
+                 std::vector<std::uint16_t>& block, std::vector<float>& z) {
   block.resize(2 * m * stride);
   z.resize(2 * m);
-  for (float& x : block) x = static_cast<float>(rng.uniform(-r, r));
+  for (std::uint16_t& x : block)
+    x = task_index_detail::to_half(static_cast<float>(rng.uniform(-r, r)));
   for (float& x : z) x = static_cast<float>(rng.uniform(-r, r));
 }
 
@@ -214,7 +302,8 @@ TEST_F(TaskIndexTest, LeafScanIsSameOnEveryInstructionSet) {
   // The kernel alone: random blocks (2 plain coordinates and a ball per half), every length.
   Rng rng(5);
   const std::size_t plain = 2, balls = 1, m = plain + 4 * balls, stride = 70;
-  std::vector<float> block, z;
+  std::vector<std::uint16_t> block;
+  std::vector<float> z;
   random_leaf(rng, m, stride, 2.0, block, z);
   task_index_detail::LeafQuery lq{z.data(), plain,   balls, m,   1.5, 1.0 - 1e-6, 1e-7, 0.25,
                                   0.0,      nullptr, 0,     0.0, 0.0, 0.0,        0.0};
@@ -285,14 +374,18 @@ TEST_F(TaskIndexTest, LeafScanKeepsEveryTaskTheExactTestKeeps) {
   using task_index_detail::LeafScanIsa;
   Rng rng(11);
   const std::size_t plain = 3, balls = 1, m = plain + 4 * balls, stride = 64;
-  std::vector<float> block, z;
+  std::vector<std::uint16_t> block;
+  std::vector<float> z;
   std::size_t checked = 0;
   for (const double scale : {1.0, 1e-3, 1e4, 1.0}) {
     random_leaf(rng, m, stride, 2.0 * scale, block, z);
     if (checked > 0 && scale == 1.0)  // the last round
       for (std::size_t half = 0; half < 2; ++half)
-        for (std::size_t k = half * m + plain; k < (half + 1) * m; ++k)
-          for (std::size_t t = 1; t < stride; t += 2) block[k * stride + t] = z[k];
+        for (std::size_t k = half * m + plain; k < (half + 1) * m; ++k) {
+          z[k] = task_index_detail::from_half(task_index_detail::to_half(z[k]));
+          for (std::size_t t = 1; t < stride; t += 2)
+            block[k * stride + t] = task_index_detail::to_half(z[k]);
+        }
     for (const double obstacle_bound : {0.0, 0.7 * scale}) {
       task_index_detail::LeafQuery lq{
           z.data(), plain,   balls, m,   1.5, 1.0 - 1e-6, 1e-7 * scale, obstacle_bound,
@@ -348,7 +441,8 @@ TEST_F(TaskIndexTest, LeafScanOwnObstacleBoundsNeverDropWhatTheExactTestKeeps) {
   using task_index_detail::LeafScanIsa;
   Rng rng(17);
   const std::size_t plain = 3, balls = 1, m = plain + 4 * balls, len = 64;
-  std::vector<float> block, z;
+  std::vector<std::uint16_t> block;
+  std::vector<float> z;
   random_leaf(rng, m, len, 1.0, block, z);
   // Each task: 0 to 5 init-frame obstacles (5: more than the slots, no bound of its own).
   std::vector<std::vector<double>> task_xyz(len);
@@ -443,6 +537,47 @@ TEST_F(TaskIndexTest, SmallTreesAnswerAsTheLinearScan) {
       const ExampleMatch m = index.pick(a, b, obs, s);
       ASSERT_EQ(m.index, linear) << n << " tasks, query " << q;
       EXPECT_EQ(m.distance.total, best);
+    }
+  }
+}
+
+TEST_F(TaskIndexTest, LargeCoordinatesAnswerAsTheLinearScan) {
+  // Joint weights of 10^10 put the embedding's coordinates near 10^5, past the largest binary16
+  // (65504): the leaf blocks then hold the coordinates divided by a power of two, and the
+  // rounding slack scales with them, so the search prunes as at weight 1 (the same tasks and
+  // queries: the embedding only scales). Weights of 10^-10 put them among the subnormal
+  // halves, whose absolute spacing then dominates the slack: exact still, pruning less.
+  std::size_t scanned_at_1 = 0;
+  for (const double weight : {1.0, 1e10, 1e-10}) {
+    Rng rng(29);
+    ConfigSpace scaled(model, group);
+    scaled.set_weights(std::vector<double>(scaled.coordinates().size(), weight));
+    std::vector<TaskRecord> tasks;
+    TaskIndex index(scaled);
+    for (int i = 0; i < 700; ++i) {
+      tasks.push_back(random_task(rng, 1, 3));
+      tasks.back().id = i + 1;
+      index.add_unindexed(tasks.back());
+    }
+    index.rebuild();
+    TaskComparisonSettings s;
+    s.max_distance = std::numeric_limits<double>::infinity();
+    s.h2 = 0.0;  // the configuration part alone, at this scale
+    std::size_t scanned = 0;
+    for (int q = 0; q < 40; ++q) {
+      const VecX ci = test::random_arm_config(rng), cg = test::random_arm_config(rng);
+      const LocalObstacles obs = test::random_obstacles(rng, 2);
+      const ConfigView a(ci.data(), 6), b(cg.data(), 6);
+      double best = 0;
+      const std::ptrdiff_t linear = pick_example_linear(scaled, a, b, obs, tasks, s, &best);
+      const ExampleMatch m = index.pick(a, b, obs, s);
+      ASSERT_EQ(m.index, linear) << "weight " << weight << ", query " << q;
+      EXPECT_EQ(m.distance.total, best);
+      scanned += m.scanned;
+    }
+    if (weight == 1.0) scanned_at_1 = scanned;
+    if (weight > 1.0) {
+      EXPECT_LE(scanned, scanned_at_1 + scanned_at_1 / 50) << "weight " << weight;
     }
   }
 }

@@ -87,14 +87,21 @@ struct LeafObstacles {
   const std::uint8_t* count;
 };
 
+// IEEE binary16 (half precision), the leaf blocks' storage: to_half rounds to nearest (ties to
+// even; beyond the largest half, infinity), from_half is exact. Portable code: the leaf scan
+// itself converts with F16C where it runs the AVX2 kernel, to the same values.
+std::uint16_t to_half(float x);
+float from_half(std::uint16_t h);
+
 enum class LeafScanIsa : std::uint8_t { kBase, kAvx2 };  // ordered: each implies the last
-// The tasks t < len of a leaf block (coordinate k of task t at block[k stride + t]) that pass:
-// writes their t and configuration bound, returns how many. Every ISA returns the same.
+// The tasks t < len of a leaf block (coordinate k of task t at block[k stride + t], binary16)
+// that pass: writes their t and configuration bound, returns how many. Every ISA returns the
+// same. The caller folds the halves' rounding into two_slack (TaskIndex::scan_leaf).
 // With `obstacles` (may be null) a task that passes on its configuration bound and the leaf's
 // obstacle bound is also tested with its own init-frame obstacle bound (a float lower bound of
 // h2 obstacle_term over that frame): it passes unless
 // (bound + max(obstacle_bound, its own))(1 - rel. slack) > limit.
-std::size_t leaf_candidates(LeafScanIsa isa, const LeafQuery& q, const float* block,
+std::size_t leaf_candidates(LeafScanIsa isa, const LeafQuery& q, const std::uint16_t* block,
                             const LeafObstacles* obstacles, std::size_t stride, std::size_t len,
                             std::uint32_t* index, double* bound);
 // The node scan: the children of a wide node, one per lane of kNodeLanes (TaskIndex::WideNode).
@@ -254,8 +261,13 @@ class TaskIndex {
   // rebuild()), so a leaf's lower bounds are computed a coordinate at a time over its tasks
   // (vectorised) from one run of memory; a task passing this slackened float bound is
   // re-checked by scan().
-  std::vector<float> point_f_;
-  double max_abs_ = 0.0;  // largest |coordinate| of the embeddings in point_f_
+  // The embeddings in leaf blocks, binary16 of coordinate / leaf_scale_ (a power of two that
+  // keeps them below 2^14); half_slack_ bounds the distance, in those units, between a half of
+  // an embedding (m coordinates) and its rounding.
+  std::vector<std::uint16_t> point_h_;
+  double leaf_scale_ = 1.0;
+  double half_slack_ = 0.0;
+  double max_abs_ = 0.0;  // largest |coordinate| of the indexed embeddings
   // The tasks' init-frame obstacles per leaf block (task_index_detail::LeafObstacles): floats
   // at 3 kLeafObstacleSlots per slot, counts per slot.
   std::vector<float> leaf_obstacle_f_;
