@@ -224,7 +224,7 @@ void TaskIndex::clear() {
   node_box_f_.clear();
   node_obstacle_f_.clear();
   wide_.clear();
-  wide_f_.clear();
+  wide_h_.clear();
   point_h_.clear();
   leaf_obstacle_f_.clear();
   leaf_obstacle_count_.clear();
@@ -251,7 +251,7 @@ void TaskIndex::rebuild() {
   node_box_f_.clear();
   node_obstacle_f_.clear();
   wide_.clear();
-  wide_f_.clear();
+  wide_h_.clear();
   tree_.clear();
   tail_.clear();
   point_h_.clear();
@@ -321,7 +321,7 @@ void TaskIndex::rebuild() {
   }
   // The search's tree, then the binary one is no longer needed.
   wide_.reserve(nodes_.size() / 4 + 1);
-  wide_f_.reserve(wide_.capacity() * kWide * wide_fields());
+  wide_h_.reserve(wide_.capacity() * kWide * wide_fields());
   collapse(0);
   std::vector<Node>().swap(nodes_);
   std::vector<float>().swap(node_box_f_);
@@ -483,19 +483,24 @@ std::int32_t TaskIndex::collapse(int node) {
   wide_.emplace_back();
   const std::size_t fields = wide_fields(), box = 4 * static_cast<std::size_t>(m_);
   const std::size_t dim = box / 2, half = kObstacleFloats / 2;
-  wide_f_.resize(wide_.size() * kWide * fields);
-  float* f = wide_f_.data() + static_cast<std::size_t>(w) * kWide * fields;
+  wide_h_.resize(wide_.size() * kWide * fields);
+  std::uint16_t* f = wide_h_.data() + static_cast<std::size_t>(w) * kWide * fields;
+  // Lower bounds of boxes rounded down to a half, upper ones up.
+  const auto is_lo = [&](std::size_t k) {
+    return k < box ? k < dim : (k - box) % kObstacleFloats < half;
+  };
+  const auto store = [&](std::size_t k, float x) {
+    return is_lo(k) ? task_index_detail::to_half_down(x) : task_index_detail::to_half_up(x);
+  };
   for (std::size_t i = 0; i < kWide; ++i) {
     WideNode& wn = wide_[static_cast<std::size_t>(w)];
     if (i >= lanes.size()) {  // empty boxes: infinitely far from every query
       wn.child[i] = kNoChild;
       wn.begin[i] = wn.end[i] = 0;
       wn.obstacle_flags[0][i] = wn.obstacle_flags[1][i] = 0;
-      for (std::size_t k = 0; k < fields; ++k) {
-        const bool lo = k < box ? k < dim : (k - box) % kObstacleFloats < half;
-        f[k * kWide + i] =
-            lo ? std::numeric_limits<float>::infinity() : -std::numeric_limits<float>::infinity();
-      }
+      for (std::size_t k = 0; k < fields; ++k)
+        f[k * kWide + i] = store(k, is_lo(k) ? std::numeric_limits<float>::infinity()
+                                             : -std::numeric_limits<float>::infinity());
       continue;
     }
     const auto b = static_cast<std::size_t>(lanes[i]);
@@ -505,9 +510,9 @@ std::int32_t TaskIndex::collapse(int node) {
     wn.end[i] = c.end;
     wn.obstacle_flags[0][i] = c.obstacle_flags[0];
     wn.obstacle_flags[1][i] = c.obstacle_flags[1];
-    for (std::size_t k = 0; k < box; ++k) f[k * kWide + i] = node_box_f_[b * box + k];
+    for (std::size_t k = 0; k < box; ++k) f[k * kWide + i] = store(k, node_box_f_[b * box + k]);
     for (std::size_t k = 0; k < 2 * kObstacleFloats; ++k)
-      f[(box + k) * kWide + i] = node_obstacle_f_[b * 2 * kObstacleFloats + k];
+      f[(box + k) * kWide + i] = store(box + k, node_obstacle_f_[b * 2 * kObstacleFloats + k]);
   }
   for (std::size_t i = 0; i < lanes.size(); ++i)
     if (nodes_[static_cast<std::size_t>(lanes[i])].left >= 0) {
@@ -523,7 +528,7 @@ std::int32_t TaskIndex::collapse(int node) {
 void TaskIndex::wide_config_bounds(std::size_t w, const Query& q, double* config) const {
   float root[kWide];
   task_index_detail::node_config_roots(leaf_isa_, q.node,
-                                       wide_f_.data() + w * kWide * wide_fields(), root);
+                                       wide_h_.data() + w * kWide * wide_fields(), root);
   const double h1 = q.settings->h1;
   const double rslack = 1.0 - q.float_rslack - 0x1p-21;
   for (std::size_t i = 0; i < kWide; ++i)
@@ -541,7 +546,7 @@ void TaskIndex::wide_obstacle_bounds(std::size_t w, const Query& q, double* obst
   if (s.h2 == 0.0) return;
   float root[2][kWide];
   task_index_detail::node_obstacle_roots(leaf_isa_, q.node,
-                                         wide_f_.data() + w * kWide * wide_fields(), root);
+                                         wide_h_.data() + w * kWide * wide_fields(), root);
   const WideNode& node = wide_[w];
   for (std::size_t frame = 0; frame < 2; ++frame) {
     const std::size_t count = q.node.num_obstacles[frame];

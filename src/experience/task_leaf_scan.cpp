@@ -102,6 +102,21 @@ float from_half(std::uint16_t h) {
   return half_to_float(h);
 }
 
+// The neighbours of a finite half, or of an infinity towards the finite ones (the bit
+// patterns are ordered by magnitude within each sign).
+std::uint16_t to_half_down(float x) {
+  const std::uint16_t h = to_half(x);
+  if (!(half_to_float(h) > x)) return h;
+  if (h == 0x0000u || h == 0x8000u) return 0x8001u;  // below zero: the smallest negative
+  return static_cast<std::uint16_t>((h & 0x8000u) != 0 ? h + 1 : h - 1);
+}
+std::uint16_t to_half_up(float x) {
+  const std::uint16_t h = to_half(x);
+  if (!(half_to_float(h) < x)) return h;
+  if (h == 0x0000u || h == 0x8000u) return 0x0001u;
+  return static_cast<std::uint16_t>((h & 0x8000u) != 0 ? h - 1 : h + 1);
+}
+
 std::size_t leaf_candidates(LeafScanIsa isa, const LeafQuery& q, const std::uint16_t* block,
                             const LeafObstacles* obstacles, std::size_t stride, std::size_t len,
                             std::uint32_t* index, double* bound) {
@@ -114,7 +129,8 @@ std::size_t leaf_candidates(LeafScanIsa isa, const LeafQuery& q, const std::uint
   return base::candidates_entry(q, block, obstacles, stride, len, index, bound);
 }
 
-void node_config_roots(LeafScanIsa isa, const NodeQuery& q, const float* fields, float* root) {
+void node_config_roots(LeafScanIsa isa, const NodeQuery& q, const std::uint16_t* fields,
+                       float* root) {
 #ifdef AGP_LEAF_SCAN_X86
   if (isa == LeafScanIsa::kAvx2) return avx2::config_roots_entry(q, fields, root);
 #endif
@@ -122,7 +138,7 @@ void node_config_roots(LeafScanIsa isa, const NodeQuery& q, const float* fields,
   base::config_roots_entry(q, fields, root);
 }
 
-void node_obstacle_roots(LeafScanIsa isa, const NodeQuery& q, const float* fields,
+void node_obstacle_roots(LeafScanIsa isa, const NodeQuery& q, const std::uint16_t* fields,
                          float (*obstacle_root)[kNodeLanes]) {
 #ifdef AGP_LEAF_SCAN_X86
   if (isa == LeafScanIsa::kAvx2) return avx2::obstacle_roots_entry(q, fields, obstacle_root);

@@ -65,6 +65,37 @@ template <class V>
     gap2 += neg < pos ? neg : pos;
   }
 }
+// Both halves at once, each in its own order as above (so the same sums bit for bit): two
+// independent chains of additions instead of one, which the latency of each addition bounds.
+[[gnu::always_inline]] inline void add_plain_gap2_both(const LeafQuery& q, const std::uint16_t* p,
+                                                       std::size_t stride, F8 (&gap2)[2]) {
+  for (std::size_t k = 0; k < q.plain; ++k) {
+    F8 x0, x1;
+    load(x0, p + k * stride);
+    load(x1, p + (q.m + k) * stride);
+    const F8 d0 = q.z[k] - x0, d1 = q.z[q.m + k] - x1;
+    gap2[0] += d0 * d0;
+    gap2[1] += d1 * d1;
+  }
+}
+[[gnu::always_inline]] inline void add_ball_gap2_both(const LeafQuery& q, const std::uint16_t* p,
+                                                      std::size_t stride, F8 (&gap2)[2]) {
+  for (std::size_t ball = 0; ball < q.balls; ++ball) {
+    F8 pos[2] = {}, neg[2] = {};
+    const std::size_t kb = q.plain + 4 * ball;
+    for (std::size_t k = kb; k < kb + 4; ++k) {
+      for (std::size_t h = 0; h < 2; ++h) {
+        F8 x;
+        load(x, p + (h * q.m + k) * stride);
+        const float z = q.z[h * q.m + k];
+        const F8 d = z - x, e = z + x;
+        pos[h] += d * d;
+        neg[h] += e * e;
+      }
+    }
+    for (std::size_t h = 0; h < 2; ++h) gap2[h] += neg[h] < pos[h] ? neg[h] : pos[h];
+  }
+}
 template <class V>
 [[gnu::always_inline]] inline void half_gap2(const LeafQuery& q, const std::uint16_t* p,
                                              std::size_t stride, std::size_t half, V& gap2) {
@@ -139,7 +170,8 @@ float reject_above(const LeafQuery& q) {
 }
 
 // g2 = max(lo - x, x - hi, 0)^2 per lane.
-[[gnu::always_inline]] inline void box_gap2(const float* lo, const float* hi, float x, F8& g2) {
+template <class E>
+[[gnu::always_inline]] inline void box_gap2(const E* lo, const E* hi, float x, F8& g2) {
   F8 l, h;
   load(l, lo);
   load(h, hi);
@@ -157,9 +189,9 @@ float reject_above(const LeafQuery& q) {
 // is the plain difference, the same value for one subtraction instead of four operations).
 constexpr std::size_t kBoxes = 4;
 static_assert(kBoxes == kLeafObstacleSlots, "a task's obstacle slots are scanned as boxes");
-template <bool kPoints>
+template <bool kPoints, class E>
 [[gnu::always_inline]] inline void closest_box_roots(const float* query, std::size_t count,
-                                                     const float* lo, const float* hi,
+                                                     const E* lo, const E* hi,
                                                      std::size_t lane_stride, F8& sum) {
   sum = F8{};
   for (std::size_t o = 0; o < count; ++o, query += 3) {
@@ -234,9 +266,9 @@ struct Scan {
     add_plain_gap2(s.q, p, s.stride, 1, gap2[1]);
   } else {
     // The plain coordinates of both halves first, then the ball blocks.
-    for (std::size_t h = 0; h < 2; ++h) add_plain_gap2(s.q, p, s.stride, h, gap2[h]);
+    add_plain_gap2_both(s.q, p, s.stride, gap2);
     if (passing(gap2, s.reject, from) == 0) return;
-    for (std::size_t h = 0; h < 2; ++h) add_ball_gap2(s.q, p, s.stride, h, gap2[h]);
+    add_ball_gap2_both(s.q, p, s.stride, gap2);
   }
   unsigned keep = passing(gap2, s.reject, from);
   if (keep == 0) return;
@@ -281,11 +313,11 @@ struct Scan {
 constexpr std::size_t kL = kNodeLanes;
 static_assert(kL == kGroup, "a node's lanes are one F8");
 
-[[gnu::always_inline]] inline void config_roots(const NodeQuery& q, const float* fields,
+[[gnu::always_inline]] inline void config_roots(const NodeQuery& q, const std::uint16_t* fields,
                                                 float* root) {
   const std::size_t dim = 2 * q.m;
-  const float* lo = fields;
-  const float* hi = fields + dim * kL;
+  const std::uint16_t* lo = fields;
+  const std::uint16_t* hi = fields + dim * kL;
   F8 r[2];
   for (std::size_t half = 0; half < 2; ++half) {
     F8 a = {}, g2;
@@ -312,12 +344,12 @@ static_assert(kL == kGroup, "a node's lanes are one F8");
   std::memcpy(root, &sum, sizeof(sum));
 }
 
-[[gnu::always_inline]] inline void obstacle_roots(const NodeQuery& q, const float* fields,
+[[gnu::always_inline]] inline void obstacle_roots(const NodeQuery& q, const std::uint16_t* fields,
                                                   float (*out)[kL]) {
   constexpr std::size_t kFrame = 2 * 3 * kBoxes;  // fields per frame: lo[3][4], hi[3][4]
   const float* query = q.obstacles;
   for (std::size_t frame = 0; frame < 2; ++frame) {
-    const float* lo = fields + 4 * q.m * kL + frame * kFrame * kL;
+    const std::uint16_t* lo = fields + 4 * q.m * kL + frame * kFrame * kL;
     F8 sum;
     closest_box_roots<false>(query, q.num_obstacles[frame], lo, lo + (kFrame / 2) * kL, kL, sum);
     std::memcpy(out[frame], &sum, sizeof(sum));
@@ -331,9 +363,9 @@ std::size_t candidates_entry(const LeafQuery& q, const std::uint16_t* block,
                              std::uint32_t* index, double* bound) {
   return candidates(q, block, obstacles, stride, len, index, bound);
 }
-void config_roots_entry(const NodeQuery& q, const float* fields, float* root) {
+void config_roots_entry(const NodeQuery& q, const std::uint16_t* fields, float* root) {
   config_roots(q, fields, root);
 }
-void obstacle_roots_entry(const NodeQuery& q, const float* fields, float (*out)[kL]) {
+void obstacle_roots_entry(const NodeQuery& q, const std::uint16_t* fields, float (*out)[kL]) {
   obstacle_roots(q, fields, out);
 }

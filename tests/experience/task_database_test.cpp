@@ -280,6 +280,33 @@ TEST(HalfPrecision, ConversionsAgreeWithTheHardwareAndBoundTheRounding) {
       EXPECT_EQ(to_half(x), f16c_to_half(x)) << x;
     }
   }
+  // Rounded down and up (the wide nodes' boxes): the halves on either side of x, equal when x is
+  // one.
+  Rng rng2(31);
+  for (int i = 0; i < 100000; ++i) {
+    float x = static_cast<float>(
+        std::ldexp(rng2.uniform(1.0, 2.0), static_cast<int>(rng2.uniform_index(48)) - 30));
+    if (i % 2 == 0) x = -x;
+    if (i % 7 == 0) x = from_half(to_half(x));  // representable
+    if (i % 101 == 0) x = 0.0f;
+    const std::uint16_t lo = task_index_detail::to_half_down(x);
+    const std::uint16_t hi = task_index_detail::to_half_up(x);
+    ASSERT_LE(from_half(lo), x) << x;
+    ASSERT_GE(from_half(hi), x) << x;
+    if (from_half(lo) == x) {
+      EXPECT_EQ(from_half(hi), x) << x;
+    } else {
+      // Adjacent: no half strictly between them.
+      EXPECT_EQ(task_index_detail::to_half_down(std::nextafter(from_half(hi), -1e30f)), lo) << x;
+    }
+  }
+  EXPECT_EQ(task_index_detail::to_half_down(std::numeric_limits<float>::infinity()), 0x7c00);
+  EXPECT_EQ(task_index_detail::to_half_up(-std::numeric_limits<float>::infinity()), 0xfc00);
+  EXPECT_EQ(task_index_detail::to_half_up(1e6f), 0x7c00);
+  EXPECT_EQ(task_index_detail::to_half_down(1e6f), 0x7bff);  // 65504
+  EXPECT_EQ(task_index_detail::to_half_down(1e-30f), 0x0000);
+  EXPECT_EQ(task_index_detail::to_half_up(1e-30f), 0x0001);
+  EXPECT_EQ(task_index_detail::to_half_down(-1e-30f), 0x8001);
   EXPECT_EQ(to_half(1e6f), 0x7c00);  // past the largest half: infinity
   EXPECT_EQ(to_half(0x1p-14f), 0x0400);
   if (hw) {

@@ -92,6 +92,10 @@ struct LeafObstacles {
 // itself converts with F16C where it runs the AVX2 kernel, to the same values.
 std::uint16_t to_half(float x);
 float from_half(std::uint16_t h);
+// The largest half <= x and the smallest half >= x (x not NaN): the wide nodes' boxes are
+// stored rounded outwards, so that a half box contains its float one.
+std::uint16_t to_half_down(float x);
+std::uint16_t to_half_up(float x);
 
 enum class LeafScanIsa : std::uint8_t { kBase, kAvx2 };  // ordered: each implies the last
 // The tasks t < len of a leaf block (coordinate k of task t at block[k stride + t], binary16)
@@ -117,8 +121,9 @@ struct NodeQuery {
   const float* obstacles;  // the query's obstacles as floats, xyz: init frame, then goal frame
   std::size_t num_obstacles[2];
 };
-void node_config_roots(LeafScanIsa isa, const NodeQuery& q, const float* fields, float* root);
-void node_obstacle_roots(LeafScanIsa isa, const NodeQuery& q, const float* fields,
+void node_config_roots(LeafScanIsa isa, const NodeQuery& q, const std::uint16_t* fields,
+                       float* root);
+void node_obstacle_roots(LeafScanIsa isa, const NodeQuery& q, const std::uint16_t* fields,
                          float (*obstacle_root)[kNodeLanes]);
 LeafScanIsa best_leaf_scan_isa();
 bool leaf_scan_isa_available(LeafScanIsa isa);
@@ -210,7 +215,7 @@ class TaskIndex {
     std::uint8_t obstacle_flags[2][kWide];  // as Node::obstacle_flags, per lane
   };
   static constexpr std::int32_t kLeafChild = -1, kNoChild = -2;
-  // Floats of one lane's records in wide_f_: the binary record's fields, each field's 8 lanes
+  // Values of one lane's records in wide_h_: the binary record's fields, each field's 8 lanes
   // adjacent (field f of lane i at f kWide + i; unused lanes: empty boxes).
   std::size_t wide_fields() const { return 4 * static_cast<std::size_t>(m_) + 2 * kObstacleFloats; }
   // Flat copies of tasks in the order they are scanned (leaf order for the tree), so that a
@@ -277,7 +282,7 @@ class TaskIndex {
   std::vector<float> node_box_f_;       // 4m per node, while building
   std::vector<float> node_obstacle_f_;  // 2 kObstacleFloats per node, while building
   std::vector<WideNode> wide_;          // the search's tree; wide_[0] is the root
-  std::vector<float> wide_f_;           // kWide wide_fields() per wide node
+  std::vector<std::uint16_t> wide_h_;   // kWide wide_fields() per wide node, binary16
   double max_obstacle_abs_ = 0.0;       // largest |coordinate| of the obstacle boxes
   std::size_t indexed_ = 0;
   task_index_detail::LeafScanIsa leaf_isa_ = task_index_detail::best_leaf_scan_isa();
