@@ -331,10 +331,11 @@ void TaskIndex::rebuild() {
 // The query as the search sees it: its embedding z (2m), configurations and obstacles (flat).
 struct TaskIndex::Query {
   const double* z;
-  const float* z_f;     // z as floats
-  const float* z_leaf;  // z / leaf_scale_ as floats (the leaf blocks' units)
-  double float_slack;   // absolute slack of the float bound of one configuration half
-  double float_rslack;  // its relative slack
+  const float* z_f;      // z as floats
+  const float* z_leaf;   // z / leaf_scale_ as floats (the leaf blocks' units)
+  double inv_h1_rslack;  // 1 / (h1 leaf_scale_ (1 - float_rslack)): the leaf scan's divisor
+  double float_slack;    // absolute slack of the float bound of one configuration half
+  double float_rslack;   // its relative slack
   ConfigView c_init, c_goal;
   const double* obstacles_xyz;  // init-frame obstacles, then goal-frame ones
   const float* obstacles_f;     // the same as floats (node bounds)
@@ -646,7 +647,8 @@ void TaskIndex::scan_leaf(std::uint32_t begin, std::uint32_t end, double obstacl
                                   s.h2,
                                   s.missing_obstacle_cost,
                                   q.obstacle_rslack,
-                                  q.obstacle_slack};
+                                  q.obstacle_slack,
+                                  q.inv_h1_rslack};
   constexpr std::size_t kSlots = task_index_detail::kLeafObstacleSlots;
   const float* obstacle_block =
       leaf_obstacle_f_.data() + static_cast<std::size_t>(begin) * 3 * kSlots;
@@ -747,6 +749,7 @@ std::size_t TaskIndex::search(ConfigView c_init, ConfigView c_goal, const LocalO
     const Query q{work.data(),
                   work_f.data(),
                   leaf_scale_ != 1.0 ? z_leaf.data() : work_f.data(),
+                  1.0 / ((settings.h1 * leaf_scale_) * (1.0 - float_rslack)),
                   float_slack,
                   float_rslack,
                   c_init,

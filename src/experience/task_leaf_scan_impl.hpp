@@ -69,31 +69,38 @@ template <class V>
 // independent chains of additions instead of one, which the latency of each addition bounds.
 [[gnu::always_inline]] inline void add_plain_gap2_both(const LeafQuery& q, const std::uint16_t* p,
                                                        std::size_t stride, F8 (&gap2)[2]) {
+  F8 a0 = gap2[0], a1 = gap2[1];
+  const std::uint16_t* p1 = p + q.m * stride;
   for (std::size_t k = 0; k < q.plain; ++k) {
     F8 x0, x1;
     load(x0, p + k * stride);
-    load(x1, p + (q.m + k) * stride);
+    load(x1, p1 + k * stride);
     const F8 d0 = q.z[k] - x0, d1 = q.z[q.m + k] - x1;
-    gap2[0] += d0 * d0;
-    gap2[1] += d1 * d1;
+    a0 += d0 * d0;
+    a1 += d1 * d1;
   }
+  gap2[0] = a0;
+  gap2[1] = a1;
 }
 [[gnu::always_inline]] inline void add_ball_gap2_both(const LeafQuery& q, const std::uint16_t* p,
                                                       std::size_t stride, F8 (&gap2)[2]) {
+  const std::uint16_t* p1 = p + q.m * stride;
   for (std::size_t ball = 0; ball < q.balls; ++ball) {
-    F8 pos[2] = {}, neg[2] = {};
+    F8 pos0 = {}, neg0 = {}, pos1 = {}, neg1 = {};
     const std::size_t kb = q.plain + 4 * ball;
     for (std::size_t k = kb; k < kb + 4; ++k) {
-      for (std::size_t h = 0; h < 2; ++h) {
-        F8 x;
-        load(x, p + (h * q.m + k) * stride);
-        const float z = q.z[h * q.m + k];
-        const F8 d = z - x, e = z + x;
-        pos[h] += d * d;
-        neg[h] += e * e;
-      }
+      F8 x0, x1;
+      load(x0, p + k * stride);
+      load(x1, p1 + k * stride);
+      const float z0 = q.z[k], z1 = q.z[q.m + k];
+      const F8 d0 = z0 - x0, e0 = z0 + x0, d1 = z1 - x1, e1 = z1 + x1;
+      pos0 += d0 * d0;
+      neg0 += e0 * e0;
+      pos1 += d1 * d1;
+      neg1 += e1 * e1;
     }
-    for (std::size_t h = 0; h < 2; ++h) gap2[h] += neg[h] < pos[h] ? neg[h] : pos[h];
+    gap2[0] += neg0 < pos0 ? neg0 : pos0;
+    gap2[1] += neg1 < pos1 ? neg1 : pos1;
   }
 }
 template <class V>
@@ -119,7 +126,8 @@ float reject_above(const LeafQuery& q) {
   constexpr float kNever = std::numeric_limits<float>::infinity();
   constexpr double kInvRel = 1.0 / (1.0 - kBoundRelativeSlack);
   if (!(q.h1 > 0.0) || !(q.one_minus_rslack > 0.0)) return kNever;
-  const double inv = 1.0 / (q.h1 * q.one_minus_rslack);  // one division per leaf
+  // One division per query (the caller's), or per leaf.
+  const double inv = q.inv_h1_rslack > 0.0 ? q.inv_h1_rslack : 1.0 / (q.h1 * q.one_minus_rslack);
   const double root = (q.limit * kInvRel - q.obstacle_bound + q.two_slack * q.h1) * inv;
   const double scale =
       (std::abs(q.limit) + std::abs(q.obstacle_bound) + std::abs(q.two_slack) * q.h1) * inv;
@@ -318,28 +326,33 @@ static_assert(kL == kGroup, "a node's lanes are one F8");
   const std::size_t dim = 2 * q.m;
   const std::uint16_t* lo = fields;
   const std::uint16_t* hi = fields + dim * kL;
-  F8 r[2];
-  for (std::size_t half = 0; half < 2; ++half) {
-    F8 a = {}, g2;
-    const std::size_t k0 = half * q.m;
-    for (std::size_t k = k0; k < k0 + q.plain; ++k) {
-      box_gap2(lo + k * kL, hi + k * kL, q.z[k], g2);
-      a += g2;
-    }
-    for (std::size_t ball = 0; ball < q.balls; ++ball) {  // either sign: the closer
-      F8 pos = {}, neg = {};
-      const std::size_t kb = k0 + q.plain + 4 * ball;
-      for (std::size_t k = kb; k < kb + 4; ++k) {
-        box_gap2(lo + k * kL, hi + k * kL, q.z[k], g2);
-        pos += g2;
-        box_gap2(lo + k * kL, hi + k * kL, -q.z[k], g2);
-        neg += g2;
-      }
-      a += neg < pos ? neg : pos;
-    }
-    sqrt8(a);
-    r[half] = a;
+  // The two halves side by side (independent chains of additions), each in its own order.
+  F8 a0 = {}, a1 = {}, g0, g1;
+  const std::size_t m = q.m;
+  for (std::size_t k = 0; k < q.plain; ++k) {
+    box_gap2(lo + k * kL, hi + k * kL, q.z[k], g0);
+    box_gap2(lo + (m + k) * kL, hi + (m + k) * kL, q.z[m + k], g1);
+    a0 += g0;
+    a1 += g1;
   }
+  for (std::size_t ball = 0; ball < q.balls; ++ball) {  // either sign: the closer
+    F8 pos0 = {}, neg0 = {}, pos1 = {}, neg1 = {};
+    for (std::size_t k = q.plain + 4 * ball; k < q.plain + 4 * ball + 4; ++k) {
+      box_gap2(lo + k * kL, hi + k * kL, q.z[k], g0);
+      box_gap2(lo + (m + k) * kL, hi + (m + k) * kL, q.z[m + k], g1);
+      pos0 += g0;
+      pos1 += g1;
+      box_gap2(lo + k * kL, hi + k * kL, -q.z[k], g0);
+      box_gap2(lo + (m + k) * kL, hi + (m + k) * kL, -q.z[m + k], g1);
+      neg0 += g0;
+      neg1 += g1;
+    }
+    a0 += neg0 < pos0 ? neg0 : pos0;
+    a1 += neg1 < pos1 ? neg1 : pos1;
+  }
+  F8 r[2] = {a0, a1};
+  sqrt8(r[0]);
+  sqrt8(r[1]);
   const F8 sum = r[0] + r[1];
   std::memcpy(root, &sum, sizeof(sum));
 }

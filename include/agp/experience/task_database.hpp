@@ -76,6 +76,8 @@ struct LeafQuery {
   const float* init_obstacles;
   std::size_t num_init;
   double h2, missing_cost, obstacle_rslack, obstacle_slack;
+  // 1 / (h1 one_minus_rslack) when the caller has it (0: the scan divides, once per call).
+  double inv_h1_rslack = 0.0;
 };
 // A leaf block's init-frame obstacles, laid out as its embedding: axis k of slot s of task t at
 // xyz[(kLeafObstacleSlots k + s) stride + t] (axis-major, as a node's boxes; unused slots +inf),
