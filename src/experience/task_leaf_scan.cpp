@@ -2,8 +2,10 @@
 // float configuration bound of up to kMaxLeafChunk tasks of a leaf block, and which of them
 // pass) and the node scan (the float bounds of the kNodeLanes children of a wide node). One
 // body each (task_leaf_scan_impl.hpp), compiled twice: for the x86-64 baseline (SSE2) and in a
-// GCC target region for AVX2 (a region rather than a target attribute, so that the body can
-// use AVX intrinsics: a lane mask is one compare and one movemask), chosen once at run time.
+// GCC target region for AVX2 and F16C (a region rather than a target attribute, so that the
+// body can use intrinsics: a lane mask is one compare and one movemask), chosen once at run
+// time. Leaf blocks and node boxes are IEEE binary16 (TaskIndex::rebuild, collapse), read as
+// floats by F16C in the AVX2 build and in software at the baseline (exact: the same floats).
 // -ffp-contract=off on this file (CMakeLists.txt) keeps both builds to the same IEEE operations in
 // the same order (vectors run over tasks or lanes, never over coordinates), so they return the same
 // tasks with the same bounds; -fno-math-errno lets the square roots (of sums of squares, never
