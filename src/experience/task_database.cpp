@@ -228,6 +228,8 @@ void TaskIndex::clear() {
   point_h_.clear();
   leaf_obstacle_f_.clear();
   leaf_obstacle_count_.clear();
+  leaf_scale_ = 1.0;
+  half_slack_ = 0.0;
   max_abs_ = 0.0;
   max_obstacle_abs_ = 0.0;
   indexed_ = 0;
@@ -257,6 +259,8 @@ void TaskIndex::rebuild() {
   point_h_.clear();
   leaf_obstacle_f_.clear();
   leaf_obstacle_count_.clear();
+  leaf_scale_ = 1.0;
+  half_slack_ = 0.0;
   max_abs_ = 0.0;
   max_obstacle_abs_ = 0.0;
   indexed_ = 0;
