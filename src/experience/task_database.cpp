@@ -218,6 +218,10 @@ void TaskIndex::add_unindexed(TaskRecord record) {
 
 void TaskIndex::clear() {
   records_.clear();
+  reset_index();
+}
+
+void TaskIndex::reset_index() {
   tree_.clear();
   tail_.clear();
   nodes_.clear();
@@ -249,21 +253,7 @@ void TaskIndex::rebuild() {
     obstacle_features(records_[i].obstacles, features.data() + i * kFeatureDims);
   std::vector<std::uint32_t> order(n);
   for (std::uint32_t i = 0; i < n; ++i) order[i] = i;
-  nodes_.clear();
-  node_box_f_.clear();
-  node_obstacle_f_.clear();
-  wide_.clear();
-  wide_h_.clear();
-  tree_.clear();
-  tail_.clear();
-  point_h_.clear();
-  leaf_obstacle_f_.clear();
-  leaf_obstacle_count_.clear();
-  leaf_scale_ = 1.0;
-  half_slack_ = 0.0;
-  max_abs_ = 0.0;
-  max_obstacle_abs_ = 0.0;
-  indexed_ = 0;
+  reset_index();
   if (n == 0) return;
   const std::size_t nodes_max = 2 * (n / kLeafSize + 1);
   nodes_.reserve(nodes_max);
@@ -731,8 +721,14 @@ std::size_t TaskIndex::search(ConfigView c_init, ConfigView c_goal, const LocalO
     // arithmetic adds a relative error below (m + 4) 2^-24 (taken 4x, plus 1e-6).
     double max_abs = max_abs_;
     for (std::size_t j = 0; j < dim; ++j) max_abs = std::max(max_abs, std::abs(work[j]));
-    std::vector<float> work_f(work.size());  // the embedding, then the obstacles
+    // The embedding, then the obstacles, as floats; then, when the leaf blocks are scaled
+    // (rebuild()), the embedding divided by the same power of two.
+    const bool scaled = leaf_scale_ != 1.0;
+    std::vector<float> work_f(work.size() + (scaled ? dim : 0));
     for (std::size_t j = 0; j < work.size(); ++j) work_f[j] = static_cast<float>(work[j]);
+    float* const z_leaf = scaled ? work_f.data() + work.size() : work_f.data();
+    if (scaled)
+      for (std::size_t j = 0; j < dim; ++j) z_leaf[j] = static_cast<float>(work[j] / leaf_scale_);
     const double float_slack = std::sqrt(static_cast<double>(m_)) * max_abs * 0x1p-21 + 1e-9;
     const double float_rslack = static_cast<double>(m_ + 4) * 0x1p-22 + 1e-6;
     // Node obstacle bounds in float: the query's coordinates move by at most |x| 2^-24 each, a
@@ -744,15 +740,9 @@ std::size_t TaskIndex::search(ConfigView c_init, ConfigView c_goal, const LocalO
       obstacle_abs = std::max(obstacle_abs, std::abs(work[j]));
     const double obstacle_slack = std::sqrt(3.0) * obstacle_abs * 0x1p-21 + 1e-9;
     const double obstacle_rslack = static_cast<double>(num_obstacles + 8) * 0x1p-22 + 1e-6;
-    // The leaf blocks' units (rebuild()): the query divided by the same power of two.
-    std::vector<float> z_leaf;
-    if (leaf_scale_ != 1.0) {
-      z_leaf.resize(dim);
-      for (std::size_t j = 0; j < dim; ++j) z_leaf[j] = static_cast<float>(work[j] / leaf_scale_);
-    }
     const Query q{work.data(),
                   work_f.data(),
-                  leaf_scale_ != 1.0 ? z_leaf.data() : work_f.data(),
+                  z_leaf,
                   1.0 / ((settings.h1 * leaf_scale_) * (1.0 - float_rslack)),
                   float_slack,
                   float_rslack,

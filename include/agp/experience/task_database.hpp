@@ -111,11 +111,12 @@ std::size_t leaf_candidates(LeafScanIsa isa, const LeafQuery& q, const std::uint
                             const LeafObstacles* obstacles, std::size_t stride, std::size_t len,
                             std::uint32_t* index, double* bound);
 // The node scan: the children of a wide node, one per lane of kNodeLanes (TaskIndex::WideNode).
-// `fields` holds the node's records, field f of lane i at fields[f kNodeLanes + i]: the
-// configuration boxes lo[2m], hi[2m], then per frame (init, goal) the obstacle boxes lo[3][4],
-// hi[3][4] (axis-major, 4 boxes). Writes per lane the float sum of the roots of the two
-// halves' squared gaps to the boxes (`root`), and per frame the float sum over the query's
-// obstacles of the root of its smallest squared gap to the 4 boxes (`obstacle_root[frame]`).
+// `fields` holds the node's records in binary16 (boxes rounded outwards), field f of lane i at
+// fields[f kNodeLanes + i]: the configuration boxes lo[2m], hi[2m], then per frame (init, goal)
+// the obstacle boxes lo[3][4], hi[3][4] (axis-major, 4 boxes). Writes per lane the float sum of
+// the roots of the two halves' squared gaps to the boxes (`root`), and per frame the float sum
+// over the query's obstacles of the root of its smallest squared gap to the 4 boxes
+// (`obstacle_root[frame]`).
 inline constexpr std::size_t kNodeLanes = 8;
 struct NodeQuery {
   const float* z;  // the query's embedding as floats, 2m
@@ -237,6 +238,8 @@ class TaskIndex {
   std::size_t search(ConfigView c_init, ConfigView c_goal, const LocalObstacles& obstacles,
                      const TaskComparisonSettings& settings, std::size_t k,
                      ExampleMatch* out) const;
+  // Empties the tree, the tail and their derived data (not the records).
+  void reset_index();
   void embed(ConfigView q, double* out) const;
   void append_slot(Slots& slots, std::uint32_t task, const double* point) const;
   // Fills node `id` (allocated by its parent) and builds its subtree.
