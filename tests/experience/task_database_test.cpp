@@ -314,6 +314,35 @@ TEST(HalfPrecision, ConversionsAgreeWithTheHardwareAndBoundTheRounding) {
   }
 }
 
+// `n` random tasks (ids 1..n) into `tasks` and, unindexed, into `index`, then one rebuild.
+void add_random_tasks(Rng& rng, int n, TaskIndex& index, std::vector<TaskRecord>& tasks) {
+  for (int i = 0; i < n; ++i) {
+    tasks.push_back(random_task(rng, 1, 3));
+    tasks.back().id = i + 1;
+    index.add_unindexed(tasks.back());
+  }
+  index.rebuild();
+}
+
+// `queries` random picks answer as the linear scan over `tasks` (index and distance); adds the
+// tasks each scanned to `scanned`.
+void expect_picks_as_linear(const ConfigSpace& space, const TaskIndex& index,
+                            const std::vector<TaskRecord>& tasks, const TaskComparisonSettings& s,
+                            Rng& rng, int queries, const std::string& what,
+                            std::size_t* scanned = nullptr) {
+  for (int q = 0; q < queries; ++q) {
+    const VecX ci = test::random_arm_config(rng), cg = test::random_arm_config(rng);
+    const LocalObstacles obs = test::random_obstacles(rng, 2);
+    const ConfigView a(ci.data(), 6), b(cg.data(), 6);
+    double best = 0;
+    const std::ptrdiff_t linear = pick_example_linear(space, a, b, obs, tasks, s, &best);
+    const ExampleMatch m = index.pick(a, b, obs, s);
+    ASSERT_EQ(m.index, linear) << what << ", query " << q;
+    EXPECT_EQ(m.distance.total, best) << what << ", query " << q;
+    if (scanned != nullptr) *scanned += m.scanned;
+  }
+}
+
 // A leaf block of 2m rows of `stride` binary16 values and a query embedding, uniform in [-r, r].
 void random_leaf(Rng& rng, std::size_t m, std::size_t stride, double r,
                  std::vector<std::uint16_t>& block, std::vector<float>& z) {
@@ -359,12 +388,7 @@ TEST_F(TaskIndexTest, LeafScanIsSameOnEveryInstructionSet) {
   // Whole searches forced onto each: the same answers and the same counters.
   std::vector<TaskRecord> tasks;
   TaskIndex index(space);
-  for (int i = 0; i < 2000; ++i) {
-    tasks.push_back(random_task(rng, 1, 3));
-    tasks.back().id = i + 1;
-    index.add_unindexed(tasks.back());
-  }
-  index.rebuild();
+  add_random_tasks(rng, 2000, index, tasks);
   TaskComparisonSettings s;
   s.max_distance = 4.0;
   for (int q = 0; q < 50; ++q) {
@@ -547,24 +571,10 @@ TEST_F(TaskIndexTest, SmallTreesAnswerAsTheLinearScan) {
   for (const int n : {1, 2, 7, 31, 33, 65, 200, 700}) {
     std::vector<TaskRecord> tasks;
     TaskIndex index(space);
-    for (int i = 0; i < n; ++i) {
-      tasks.push_back(random_task(rng, 1, 3));
-      tasks.back().id = i + 1;
-      index.add_unindexed(tasks.back());
-    }
-    index.rebuild();
+    add_random_tasks(rng, n, index, tasks);
     TaskComparisonSettings s;
     s.max_distance = std::numeric_limits<double>::infinity();
-    for (int q = 0; q < 40; ++q) {
-      const VecX ci = test::random_arm_config(rng), cg = test::random_arm_config(rng);
-      const LocalObstacles obs = test::random_obstacles(rng, 2);
-      const ConfigView a(ci.data(), 6), b(cg.data(), 6);
-      double best = 0;
-      const std::ptrdiff_t linear = pick_example_linear(space, a, b, obs, tasks, s, &best);
-      const ExampleMatch m = index.pick(a, b, obs, s);
-      ASSERT_EQ(m.index, linear) << n << " tasks, query " << q;
-      EXPECT_EQ(m.distance.total, best);
-    }
+    expect_picks_as_linear(space, index, tasks, s, rng, 40, std::to_string(n) + " tasks");
   }
 }
 
@@ -581,27 +591,14 @@ TEST_F(TaskIndexTest, LargeCoordinatesAnswerAsTheLinearScan) {
     scaled.set_weights(std::vector<double>(scaled.coordinates().size(), weight));
     std::vector<TaskRecord> tasks;
     TaskIndex index(scaled);
-    for (int i = 0; i < 700; ++i) {
-      tasks.push_back(random_task(rng, 1, 3));
-      tasks.back().id = i + 1;
-      index.add_unindexed(tasks.back());
-    }
-    index.rebuild();
+    add_random_tasks(rng, 700, index, tasks);
     TaskComparisonSettings s;
     s.max_distance = std::numeric_limits<double>::infinity();
     s.h2 = 0.0;  // the configuration part alone, at this scale
     std::size_t scanned = 0;
-    for (int q = 0; q < 40; ++q) {
-      const VecX ci = test::random_arm_config(rng), cg = test::random_arm_config(rng);
-      const LocalObstacles obs = test::random_obstacles(rng, 2);
-      const ConfigView a(ci.data(), 6), b(cg.data(), 6);
-      double best = 0;
-      const std::ptrdiff_t linear = pick_example_linear(scaled, a, b, obs, tasks, s, &best);
-      const ExampleMatch m = index.pick(a, b, obs, s);
-      ASSERT_EQ(m.index, linear) << "weight " << weight << ", query " << q;
-      EXPECT_EQ(m.distance.total, best);
-      scanned += m.scanned;
-    }
+    expect_picks_as_linear(scaled, index, tasks, s, rng, 40, "weight " + std::to_string(weight),
+                           &scanned);
+    if (HasFatalFailure()) return;
     if (weight == 1.0) scanned_at_1 = scanned;
     if (weight > 1.0) {
       EXPECT_LE(scanned, scanned_at_1 + scanned_at_1 / 50) << "weight " << weight;
