@@ -262,20 +262,31 @@ struct Scan {
   double* bound;
   std::size_t count;
 };
-[[gnu::always_inline]] inline void group(Scan& s, std::size_t base, std::size_t from) {
+// The first stage of the group of 8 from `base`: its partial sums in gap2, and the lanes
+// i >= from that pass them.
+[[gnu::always_inline]] inline unsigned first_stage(const Scan& s, std::size_t base,
+                                                   std::size_t from, F8 (&gap2)[2]) {
   const std::uint16_t* p = s.block + base;
-  F8 gap2[2] = {};
+  gap2[0] = F8{};
+  gap2[1] = F8{};
   if (s.q.balls == 0) {
     // The init half alone first.
     add_plain_gap2(s.q, p, s.stride, 0, gap2[0]);
     F8 root = gap2[0];
     sqrt8(root);
-    if (lanes_at_most(root, s.reject, from) == 0) return;
+    return lanes_at_most(root, s.reject, from);
+  }
+  // The plain coordinates of both halves first, then the ball blocks.
+  add_plain_gap2_both(s.q, p, s.stride, gap2);
+  return passing(gap2, s.reject, from);
+}
+// The rest of the group's sums, then the exact test of the lanes that pass every stage.
+[[gnu::always_inline]] inline void last_stage(Scan& s, std::size_t base, std::size_t from,
+                                              F8 (&gap2)[2]) {
+  const std::uint16_t* p = s.block + base;
+  if (s.q.balls == 0) {
     add_plain_gap2(s.q, p, s.stride, 1, gap2[1]);
   } else {
-    // The plain coordinates of both halves first, then the ball blocks.
-    add_plain_gap2_both(s.q, p, s.stride, gap2);
-    if (passing(gap2, s.reject, from) == 0) return;
     add_ball_gap2_both(s.q, p, s.stride, gap2);
   }
   unsigned keep = passing(gap2, s.reject, from);
@@ -300,12 +311,21 @@ struct Scan {
                                                      std::size_t stride, std::size_t len,
                                                      std::uint32_t* index, double* bound) {
   Scan s{q, block, obstacles, stride, reject_above(q), index, bound, 0};
-  std::size_t t0 = 0;
-  for (; t0 + kGroup <= len; t0 += kGroup) group(s, t0, 0);
-  if (t0 < len && len >= kGroup) {
-    group(s, len - kGroup, t0 - (len - kGroup));  // the last 8, less those already taken
+  if (len >= kGroup) {
+    // The first stage of every group of the chunk before any branch on its outcome: the
+    // groups' chains of additions overlap, and a mispredicted branch no longer waits for them.
+    constexpr std::size_t kMaxGroups = (kMaxLeafChunk + kGroup - 1) / kGroup;
+    F8 gap2[kMaxGroups][2];
+    unsigned pass[kMaxGroups];
+    const std::size_t groups = (len + kGroup - 1) / kGroup;
+    // Group g starts at 8 g, the last at len - 8 (less the lanes the one before took).
+    const auto start = [&](std::size_t g) { return std::min(g * kGroup, len - kGroup); };
+    const auto from = [&](std::size_t g) { return g * kGroup - start(g); };
+    for (std::size_t g = 0; g < groups; ++g) pass[g] = first_stage(s, start(g), from(g), gap2[g]);
+    for (std::size_t g = 0; g < groups; ++g)
+      if (pass[g] != 0) last_stage(s, start(g), from(g), gap2[g]);
   } else {
-    for (; t0 < len; ++t0) {  // fewer than 8 in all: no own obstacle bounds
+    for (std::size_t t0 = 0; t0 < len; ++t0) {  // fewer than 8 in all: no own obstacle bounds
       float gap2[2];
       half_gap2(q, block + t0, stride, 0, gap2[0]);
       half_gap2(q, block + t0, stride, 1, gap2[1]);
