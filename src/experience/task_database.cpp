@@ -793,21 +793,28 @@ std::size_t TaskIndex::search(ConfigView c_init, ConfigView c_goal, const LocalO
         const auto w = static_cast<std::size_t>(e.child);
         const WideNode& node = wide_[w];
         // The configuration parts first: the obstacle parts, costlier, only when some lane
-        // survives them.
+        // survives them. The lanes' tests as bit masks, without a branch per lane (their
+        // outcomes are close to random); only the lanes kept are sorted.
+        const double limit = best.bound();
         wide_config_bounds(w, q, config);
-        bool any = false;
-        for (std::size_t i = 0; i < kWide; ++i)
-          any |= node.child[i] != kNoChild &&
-                 std::max(e.bound, config[i] * (1.0 - kBoundRelativeSlack)) <= best.bound();
-        if (!any) continue;
+        unsigned keep = 0;
+        for (std::size_t i = 0; i < kWide; ++i) {
+          const bool lane = node.child[i] != kNoChild;
+          const bool near = std::max(e.bound, config[i] * (1.0 - kBoundRelativeSlack)) <= limit;
+          keep |= static_cast<unsigned>(lane & near) << i;
+        }
+        if (keep == 0) continue;
         wide_obstacle_bounds(w, q, obstacle);
+        double bound[kWide];
+        for (std::size_t i = 0; i < kWide; ++i)
+          bound[i] = std::max(e.bound, (config[i] + obstacle[i]) * (1.0 - kBoundRelativeSlack));
+        for (std::size_t i = 0; i < kWide; ++i)
+          keep &= ~(static_cast<unsigned>(bound[i] > limit) << i);
         Entry open[kWide];
         std::size_t n = 0;
-        for (std::size_t i = 0; i < kWide; ++i) {
-          if (node.child[i] == kNoChild) continue;
-          const double b =
-              std::max(e.bound, (config[i] + obstacle[i]) * (1.0 - kBoundRelativeSlack));
-          if (b > best.bound()) continue;
+        for (; keep != 0; keep &= keep - 1) {
+          const auto i = static_cast<std::size_t>(__builtin_ctz(keep));
+          const double b = bound[i];
           // Insertion by decreasing bound, so the closest lane is pushed last, opened first.
           std::size_t pos = n++;
           for (; pos > 0 && open[pos - 1].bound < b; --pos) open[pos] = open[pos - 1];
