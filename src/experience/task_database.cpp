@@ -810,17 +810,18 @@ std::size_t TaskIndex::search(ConfigView c_init, ConfigView c_goal, const LocalO
           bound[i] = std::max(e.bound, (config[i] + obstacle[i]) * (1.0 - kBoundRelativeSlack));
         for (std::size_t i = 0; i < kWide; ++i)
           keep &= ~(static_cast<unsigned>(bound[i] > limit) << i);
-        Entry open[kWide];
+        // Pushed by insertion in place (a copy from a buffer compiled to rep movs), by
+        // decreasing bound, so that the closest lane is on top, opened first.
+        Entry* const open = stack + top;
         std::size_t n = 0;
         for (; keep != 0; keep &= keep - 1) {
           const auto i = static_cast<std::size_t>(__builtin_ctz(keep));
           const double b = bound[i];
-          // Insertion by decreasing bound, so the closest lane is pushed last, opened first.
           std::size_t pos = n++;
           for (; pos > 0 && open[pos - 1].bound < b; --pos) open[pos] = open[pos - 1];
           open[pos] = Entry{b, obstacle[i], node.child[i], node.begin[i], node.end[i]};
         }
-        for (std::size_t i = 0; i < n; ++i) stack[top++] = open[i];
+        top += n;
       }
     }
   }
