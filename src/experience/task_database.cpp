@@ -806,10 +806,10 @@ std::size_t TaskIndex::search(ConfigView c_init, ConfigView c_goal, const LocalO
         if (keep == 0) continue;
         wide_obstacle_bounds(w, q, obstacle);
         double bound[kWide];
-        for (std::size_t i = 0; i < kWide; ++i)
+        for (std::size_t i = 0; i < kWide; ++i) {
           bound[i] = std::max(e.bound, (config[i] + obstacle[i]) * (1.0 - kBoundRelativeSlack));
-        for (std::size_t i = 0; i < kWide; ++i)
           keep &= ~(static_cast<unsigned>(bound[i] > limit) << i);
+        }
         // Pushed by insertion in place (a copy from a buffer compiled to rep movs), by
         // decreasing bound, so that the closest lane is on top, opened first.
         Entry* const open = stack + top;

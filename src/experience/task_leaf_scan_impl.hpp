@@ -235,14 +235,6 @@ template <bool kPoints, class E>
   return q.h2 * (static_cast<double>(root_sum) * (1.0 - q.obstacle_rslack) - q.obstacle_slack * n);
 }
 
-// The 8 tasks from `base`, those from base + from on, in two stages: a lane whose sum of roots
-// over the coordinates read so far exceeds the threshold fails (the whole sum is at least as
-// large), and when every lane does, the group's other rows are never read. Without ball
-// joints the first stage is the init half (the float sum of two roots is at least either);
-// with them it is the plain coordinates of both halves, whose bound rejects far more groups
-// (on the humanoid's uniform workload 72 % against the init half's 30 %, for 10 of the 18
-// rows), then the ball blocks. The tasks' own obstacle bounds only for a group some task of
-// which passes the rest.
 // The lanes i >= from whose float sum of the two halves' roots of gap2 is at most `reject`.
 [[gnu::always_inline]] inline unsigned passing(const F8 (&gap2)[2], float reject,
                                                std::size_t from) {
@@ -262,8 +254,15 @@ struct Scan {
   double* bound;
   std::size_t count;
 };
-// The first stage of the group of 8 from `base`: its partial sums in gap2, and the lanes
-// i >= from that pass them.
+// A group is the 8 tasks from `base`, those from base + from on, tested in two stages: a lane
+// whose sum of roots over the coordinates read so far exceeds the threshold fails (the whole
+// sum is at least as large), and when every lane does, the group's other rows are never read.
+// Without ball joints the first stage is the init half (the float sum of two roots is at least
+// either); with them it is the plain coordinates of both halves, whose bound rejects far more
+// groups (on the humanoid's uniform workload 72 % against the init half's 30 %, for 10 of the
+// 18 rows), then the ball blocks. The tasks' own obstacle bounds only for a group some task of
+// which passes the rest.
+// The first stage: the group's partial sums in gap2, and the lanes that pass them.
 [[gnu::always_inline]] inline unsigned first_stage(const Scan& s, std::size_t base,
                                                    std::size_t from, F8 (&gap2)[2]) {
   const std::uint16_t* p = s.block + base;
