@@ -146,6 +146,13 @@ def planning_block():
             "\n#### Every planner\n\n" + strip(full) + checks_split(dirs[:4]))
 
 
+def ours_by_planner(d):
+    """The rows of a run's tasks.csv for RRT-Connect and for AGP, in that order."""
+    with open(os.path.join(d, "tasks.csv")) as f:
+        tasks = list(csv.DictReader(f))
+    return {name: [t for t in tasks if t["planner"] == name] for name in ("rrtconnect", "agp")}
+
+
 def checks_split(dirs):
     """Where our planners' collision checks go (tasks.csv of the runs above), and what that
     leaves of the 0.5 target: the shared part (fine re-validation and post-processing) alone,
@@ -154,11 +161,8 @@ def checks_split(dirs):
             "post-processing | re-validation + post-processing | AGP's of them / RRT-Connect total |",
             "|---|---|---:|---:|---:|---:|---:|---:|"]
     for d in dirs:
-        with open(os.path.join(d, "tasks.csv")) as f:
-            tasks = list(csv.DictReader(f))
         means = {}
-        for name in ("rrtconnect", "agp"):
-            mine = [t for t in tasks if t["planner"] == name]
+        for name, mine in ours_by_planner(d).items():
             n = max(len(mine), 1)
             total = sum(int(t["collision_checks"]) for t in mine) / n
             search = sum(int(t["search_collision_checks"]) for t in mine) / n
@@ -177,7 +181,36 @@ def checks_split(dirs):
             "post-processing with the re-validation of the edges it made (`collision_checks` - "
             "`search_collision_checks`). The last column is the AGP / RRT-Connect checks ratio "
             "that AGP would reach with a search of no checks at all.\n\n" + "\n".join(rows) +
-            "\n")
+            "\n" + time_split(dirs))
+
+
+def time_split(dirs):
+    """The same runs' time per phase (tasks.csv `search_time_s`, `simplify_time_s` and AGP's
+    `pick_time_s`, `extract_time_s`, `insert_time_s`): the part of AGP's time outside its tree
+    search over RRT-Connect's total is the time ratio AGP would reach with a search of no time."""
+    rows = ["| scene | planner | total s | tree search s | post-processing s | "
+            "experience s | AGP's outside the search / RRT-Connect total |",
+            "|---|---|---:|---:|---:|---:|---:|"]
+    for d in dirs:
+        sums = {}
+        for name, mine in ours_by_planner(d).items():
+            def col(k, rows=mine):
+                return sum(float(t.get(k) or 0.0) for t in rows)
+            sums[name] = (col("time_s"), col("search_time_s"), col("simplify_time_s"),
+                          col("pick_time_s") + col("extract_time_s") + col("insert_time_s"))
+        for name in ("rrtconnect", "agp"):
+            total, search, post, experience = sums[name]
+            bound = (f"{(total - search) / sums['rrtconnect'][0]:.2f}"
+                     if name == "agp" and sums["rrtconnect"][0] > 0 else "")
+            rows.append(f"| {os.path.basename(d)} | {name} | {total:.3f} | {search:.3f} | "
+                        f"{post:.3f} | {experience:.3f} | {bound} |")
+    return ("\n#### Where the time goes\n\nSums over the 200 tasks from the same tasks.csv: "
+            "the tree search (`search_time_s`, the fine re-validation of its candidate paths "
+            "included), the post-processing with its re-validation (`simplify_time_s`) and, for "
+            "AGP, picking the examples, extracting the attractors and inserting the task "
+            "(`pick_time_s` + `extract_time_s` + `insert_time_s`). The last column is the AGP / "
+            "RRT-Connect time ratio that AGP would reach with a tree search of no time at "
+            "all.\n\n" + "\n".join(rows) + "\n")
 
 
 # The main settings the thesis leaves open (docs/agp.md), each varied alone around the default.

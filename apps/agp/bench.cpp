@@ -164,6 +164,8 @@ int run_bench(const BenchOptions& o) {
       r.collision_checks = q.collision_checks;
       r.search_collision_checks = q.search_collision_checks;
       r.validation_collision_checks = q.validation_collision_checks;
+      r.search_time_s = q.search_time_s;
+      r.simplify_time_s = q.simplify_time_s;
       r.nodes = q.nodes;
       r.iterations = q.iterations;
       r.path_length_joint = q.path_length_joint;

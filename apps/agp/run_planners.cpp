@@ -51,6 +51,8 @@ class RrtConnectPlanner final : public QueryPlanner {
     out.collision_checks = r.stats.collision_checks;
     out.search_collision_checks = r.stats.search_collision_checks;
     out.validation_collision_checks = r.stats.validation_collision_checks;
+    out.search_time_s = r.stats.search_time_s;
+    out.simplify_time_s = r.stats.simplify_time_s;
     out.nodes = r.stats.nodes;
     out.iterations = r.stats.iterations;
     out.path_length_joint = r.length;
@@ -130,6 +132,8 @@ class AgpQueryPlanner final : public QueryPlanner {
     out.collision_checks = r.collision_checks();  // attractor extraction's included
     out.search_collision_checks = r.plan.stats.search_collision_checks;
     out.validation_collision_checks = r.plan.stats.validation_collision_checks;
+    out.search_time_s = r.plan.stats.search_time_s;
+    out.simplify_time_s = r.plan.stats.simplify_time_s;
     out.nodes = r.plan.stats.nodes;
     out.iterations = r.plan.stats.iterations;
     out.path_length_joint = r.plan.length;

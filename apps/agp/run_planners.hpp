@@ -25,6 +25,8 @@ struct QueryOutcome {
   std::uint64_t collision_checks = 0;
   std::uint64_t search_collision_checks = 0;      // of them, the tree search's (0: not known)
   std::uint64_t validation_collision_checks = 0;  // of those, the fine re-validation's
+  double search_time_s = 0.0;                     // of time_s, the tree search's (0: not known)
+  double simplify_time_s = 0.0;                   // of time_s, post-processing's (0: not known)
   std::uint64_t nodes = 0;
   std::uint64_t iterations = 0;
   Path raw_path;

@@ -253,7 +253,7 @@ void write_bench_outputs(const BenchRun& run, const std::string& dir) {
     f << "planner,task,status,time_s,collision_checks,nodes,iterations,path_length_joint,"
          "path_length_ee_m,db_entries,used_example,search_collision_checks,examples,"
          "example_distance,attractor_switches,attractor_skips,insert_decision,pick_time_s,"
-         "extract_time_s,insert_time_s,validation_collision_checks\n";
+         "extract_time_s,insert_time_s,validation_collision_checks,search_time_s,simplify_time_s\n";
     f << std::setprecision(9);
     for (const auto& name : run.planners)
       for (const auto* r : records_of(run, name)) {
@@ -264,7 +264,8 @@ void write_bench_outputs(const BenchRun& run, const std::string& dir) {
           << (r->used_example ? 1 : 0) << "," << r->search_collision_checks << "," << x.examples
           << "," << x.example_distance << "," << x.attractor_switches << "," << x.attractor_skips
           << "," << x.insert_decision << "," << x.pick_time_s << "," << x.extract_time_s << ","
-          << x.insert_time_s << "," << r->validation_collision_checks << "\n";
+          << x.insert_time_s << "," << r->validation_collision_checks << "," << r->search_time_s
+          << "," << r->simplify_time_s << "\n";
       }
     close_out(f, p);
   }

@@ -44,6 +44,8 @@ BenchRun make_run() {
     a.collision_checks = 100 * (t + 1);
     a.search_collision_checks = 60 * (t + 1);
     a.validation_collision_checks = 25 * (t + 1);
+    a.search_time_s = 0.5e-3 * (t + 1);
+    a.simplify_time_s = 0.25e-3 * (t + 1);
     a.experience.examples = 2;
     a.experience.example_distance = 1.5;
     a.experience.attractor_switches = 3;
@@ -121,13 +123,15 @@ TEST(BenchResults, WritesTheFourFilesWithTheDocumentedKeys) {
             "planner,task,status,time_s,collision_checks,nodes,iterations,path_length_joint,"
             "path_length_ee_m,db_entries,used_example,search_collision_checks,examples,"
             "example_distance,attractor_switches,attractor_skips,insert_decision,pick_time_s,"
-            "extract_time_s,insert_time_s,validation_collision_checks");
+            "extract_time_s,insert_time_s,validation_collision_checks,search_time_s,"
+            "simplify_time_s");
   // The first agp row: task 0, 100 checks of which 60 by the search (25 of them validating),
   // two examples.
   ASSERT_GE(rows.size(), 2u);
   EXPECT_EQ(rows[1].substr(0, 4), "agp,");
-  EXPECT_NE(rows[1].find(",0,60,2,1.5,3,1,skipped_similar,0.00025,0.000125,6.25e-05,25"),
-            std::string::npos)
+  EXPECT_NE(
+      rows[1].find(",0,60,2,1.5,3,1,skipped_similar,0.00025,0.000125,6.25e-05,25,0.0005,0.00025"),
+      std::string::npos)
       << rows[1];
 }
 

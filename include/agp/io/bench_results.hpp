@@ -37,6 +37,9 @@ struct BenchRecord {
   std::uint64_t search_collision_checks = 0;
   // Of the search's, the fine re-validation of candidate paths (0 for the OMPL planners).
   std::uint64_t validation_collision_checks = 0;
+  // Of time_s, the tree search's (fine re-validation of candidates included) and the
+  // post-processing's (shortcutting and the final re-validation); 0 for the OMPL planners.
+  double search_time_s = 0.0, simplify_time_s = 0.0;
   std::uint64_t nodes = 0;  // tree vertices (both trees)
   std::uint64_t iterations = 0;
   double path_length_joint = 0.0;  // simplified path, in the configuration-space metric
