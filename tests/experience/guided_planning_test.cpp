@@ -388,5 +388,48 @@ TEST(GuidedPlanning, AdditiveScheduleAndUniformAfterLastAlsoSolve) {
   EXPECT_TRUE(is_path_valid(w.space, oracle, r.path, 0.001));
 }
 
+// Line 11's test looks at the midpoint alone first (internal::interpolation_valid): a blocked
+// midpoint answers at once, with one state and no edge check; it never accepts an edge the
+// checker's edge check refuses, and it refuses a thin wall the checker's samples step over
+// when the wall is at the middle.
+TEST(GuidedPlanning, InterpolationTestChecksTheMidpointFirst) {
+  World w;
+  std::vector<double> mid(7);
+  // Across the wall away from its gap: the midpoint (x = 0.5) is inside it.
+  const std::vector<double> a = test::config(7, 0.1, 0.2), b = test::config(7, 0.9, 0.2);
+  EXPECT_FALSE(internal::interpolation_valid(w.space, w.checker, a, b, ConfigSpan(mid)));
+  EXPECT_EQ(w.checker.counters().config_checks, 1u);
+  EXPECT_EQ(w.checker.counters().motion_checks, 0u);
+  // Through the gap: the edge check runs and decides.
+  const std::vector<double> c = test::config(7, 0.1, 0.5), d = test::config(7, 0.9, 0.5);
+  EXPECT_TRUE(internal::interpolation_valid(w.space, w.checker, c, d, ConfigSpan(mid)));
+  EXPECT_EQ(w.checker.counters().motion_checks, 1u);
+
+  // A wall 0.002 thick at x = 0.5: the edge from x = 0.1 to 0.9 has 27 segments at resolution
+  // 0.03 (states at k / 27, the two nearest 0.4815 and 0.5185), so the edge check passes it.
+  test::Box thin;
+  thin.lo = {0.499};
+  thin.hi = {0.501};
+  BoxChecker sparse(7, {thin}, 0.03);
+  EXPECT_TRUE(sparse.is_motion_valid(a, b));
+  EXPECT_FALSE(internal::interpolation_valid(w.space, sparse, a, b, ConfigSpan(mid)));
+
+  // Random pairs in the narrow-passage world: accepted only when the edge check accepts.
+  Rng rng(5);
+  std::vector<double> p(7), q(7);
+  int accepted = 0, refused_by_edge = 0;
+  for (int i = 0; i < 500; ++i) {
+    w.space.sample_uniform(rng, ConfigSpan(p));
+    w.space.sample_uniform(rng, ConfigSpan(q));
+    const bool edge = w.checker.is_motion_valid(p, q);
+    const bool test = internal::interpolation_valid(w.space, w.checker, p, q, ConfigSpan(mid));
+    EXPECT_TRUE(!test || edge) << "pair " << i;
+    accepted += test ? 1 : 0;
+    refused_by_edge += edge ? 0 : 1;
+  }
+  EXPECT_GT(accepted, 0);  // both outcomes occur, so the comparison says something
+  EXPECT_GT(refused_by_edge, 0);
+}
+
 }  // namespace
 }  // namespace agp

@@ -11,7 +11,8 @@
 //  * SAMPLE(a, r) (line 8): a itself when r = 0, uniform when r = inf, else
 //    space.sample_gaussian(a, sigma = r).
 //  * INTERPOLATIONVALID(c1, c2) (line 11): the straight edge between the closest node of each
-//    tree to the sample, checked with the checker's is_motion_valid, every guided iteration
+//    tree to the sample, checked with the checker's is_motion_valid after its midpoint alone
+//    (internal::interpolation_valid), every guided iteration
 //    (every iteration when connect_when_uniform is off; see the uniform phase below). A pair
 //    that failed is not checked again while the nearest pair stays the same (the answer could
 //    not change), which saves checks when the sampler keeps returning an attractor.
@@ -130,6 +131,18 @@ struct TreeGuide {
   bool active() const { return current < targets.size(); }
   ConfigView attractor() const { return targets[current]; }
 };
+
+// Line 11's INTERPOLATIONVALID(c1, c2): the straight edge between a node of each tree. The two
+// nodes are usually far apart and the edge blocked, most often at its middle already, so the
+// midpoint is checked alone first (one state costs about half of the checker's SIMD batch of
+// eight, with which a failing edge check starts) and the edge only when it passed. A blocked
+// midpoint refutes the edge, so the answer is the edge check's, or stricter when the midpoint
+// falls between the checker's samples.
+template <Space S, ValidityChecker C>
+bool interpolation_valid(const S& space, C& checker, ConfigView a, ConfigView b, ConfigSpan mid) {
+  space.interpolate(a, b, 0.5, mid);
+  return checker.is_valid(ConfigView(mid)) && checker.is_motion_valid(a, b);
+}
 
 }  // namespace internal
 
@@ -297,7 +310,7 @@ PlannerResult guided_plan(const S& space, C& checker, ConfigView start, ConfigVi
         !is_rejected_bridge(ws, n0, n1)) {
       const ConfigView q0 = ws.trees[0].config(n0);
       const ConfigView q1 = ws.trees[1].config(n1);
-      if (checker.is_motion_valid(q0, q1)) {
+      if (internal::interpolation_valid(space, checker, q0, q1, ConfigSpan(ws.q_scratch))) {
         const bool same = space.distance(q0, q1) == 0.0;
         assemble_path(ws, n0, n1, same);
         const std::size_t alive_before[2] = {ws.trees[0].num_alive(), ws.trees[1].num_alive()};
