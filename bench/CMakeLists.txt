@@ -11,3 +11,9 @@ foreach(src IN LISTS bench_src)
     target_compile_options(${name} PRIVATE -march=native)
   endif()
 endforeach()
+
+# Not a Google Benchmark: replays one task of a sequence over many planner seeds.
+find_package(CLI11 REQUIRED)
+add_executable(task_replay ${CMAKE_CURRENT_SOURCE_DIR}/task_replay.cpp)
+target_link_libraries(task_replay PRIVATE agp CLI11::CLI11)
+agp_set_warnings(task_replay)

@@ -10,7 +10,8 @@ prose around the blocks interprets them.
     python3 scripts/update_benchmarks.py collision mocap # some blocks
     AGP_TASKS=50 python3 scripts/update_benchmarks.py planning   # a quicker planning run
 
-Blocks: collision kinematics mocap taskdb nn planning threshold blocked sensitivity targets.
+Blocks: collision kinematics mocap taskdb nn planning sensitivity threshold blocked seeds
+replay smoothing targets.
 Run from a release build (`bash scripts/build.sh release`); the tools are taken from build/bin.
 """
 
@@ -396,6 +397,41 @@ def seeds_block():
     return stamp(cmds[:1] + ["... one per scene and seed"]) + note + "\n".join(head + rows) + "\n"
 
 
+REPLAY_SCENES = ["thesis_c", "thesis_d"]
+REPLAY_TASKS = 2  # per scene: the longest of the seed-1 run
+REPLAYS = int(os.environ.get("AGP_REPLAYS", "30"))
+
+
+def replay_block():
+    """The longest tasks of the seed-1 runs replanned over many planner seeds (bench/
+    task_replay.cpp): how far one run's draw of a heavy-tailed task is from its typical cost."""
+    cmds, parts = [], []
+    for s in REPLAY_SCENES:
+        d = os.path.join(OUT, s)  # the planning block's run
+        if not os.path.exists(os.path.join(d, "tasks.csv")):
+            dirs, c = bench_dirs([s], "rrtconnect,agp", tag="replay")
+            d, cmds = dirs[0], cmds + c
+        by = ours_by_planner(d)
+        cost = {}
+        for name in ("rrtconnect", "agp"):
+            for t in by[name]:
+                k = int(t["task"])
+                cost[k] = max(cost.get(k, 0), int(t["search_collision_checks"]))
+        longest = sorted(cost, key=lambda k: (-cost[k], k))[:REPLAY_TASKS]
+        for k in longest:
+            cmd = [os.path.join(BIN, "task_replay"), "--scenario", f"scenarios/{s}.yaml",
+                   "--seed", "1", "--task", str(k), "--replays", str(REPLAYS)]
+            cmds.append(short(cmd))
+            parts.append(run(cmd))
+    note = ("\nEach table: one task of the planning block's seed-1 run (the scene's tasks with the "
+            "most search checks by either planner), planned again with "
+            f"{REPLAYS} planner seeds, the first being the one agp bench gave it (replay 0). AGP "
+            "replays it with its database as it stood at that task, frozen. Search checks: "
+            "`search_collision_checks`; AGP's times exclude attractor extraction and the insert "
+            "(nothing is stored during the replays).\n\n")
+    return stamp(cmds) + note + "\n".join(parts)
+
+
 def load_gbench(binary):
     path = os.path.join(OUT, binary + ".json")
     if not os.path.exists(path):
@@ -496,6 +532,7 @@ BLOCKS = {
     "threshold": threshold_block,
     "blocked": blocked_block,
     "seeds": seeds_block,
+    "replay": replay_block,  # after planning: replays the longest tasks of its runs
     "smoothing": smoothing_block,
     "targets": targets_block,  # last: reads the outputs of the others
 }
