@@ -1,17 +1,24 @@
-// task_replay: how much one task of a sequence costs over many planner seeds.
+// task_replay: how much the tasks of a sequence cost over many planner seeds.
 //
 // A 200-task total (agp bench) follows its few longest tasks, and their cost is heavy-tailed for
 // both planners: one run's draw of such a task can move a scene's AGP / RRT-Connect ratio by a
-// tenth. This tool plans task K of a scenario's sequence N times with different planner seeds,
-// the first being the seed agp bench gives it (so replay 0 is the benchmark's own query), and
-// prints the distribution of iterations, search checks and time per planner:
-//   * rrtconnect: task K from scratch;
-//   * agp: the planner first plans tasks 0 .. K-1 as agp bench does (an in-memory database,
-//     the scenario's agp: settings and --agp), then replays task K with the database frozen
-//     (nothing is inserted during the replays, so every replay sees the same examples; nor
-//     are attractors extracted, so a replay's time is the pick and the planning).
+// tenth. This tool plans tasks of a scenario's sequence N times each with different planner
+// seeds, the first being the seed agp bench gives the task (so replay 0 is the benchmark's own
+// query):
+//   --task K   task K alone: the distribution of iterations, search checks and time per
+//              planner; AGP first plans tasks 0 .. K-1 as agp bench does (an in-memory
+//              database, the scenario's agp: settings and --agp), then replays task K with the
+//              database frozen;
+//   (no --task) every task: per planner the totals of replay 0 (the benchmark's draws) and of
+//              each task's mean over the replays, i.e. what the sequence costs in expectation
+//              over the planners' seeds. AGP's database learns from replay 0 of each task only,
+//              as in agp bench, and is frozen during the other replays.
+// A frozen replay stores nothing, so it extracts no attractors either. Every AGP replay (replay 0
+// too, less its extraction and insert) counts lines 1-2 of Algorithm 1: the pick and the
+// planning, time and checks (search and post-processing, as RRT-Connect's).
 //
 //   build/bin/task_replay --scenario scenarios/thesis_c.yaml --seed 2 --task 51 --replays 30
+//   build/bin/task_replay --scenario scenarios/thesis_c.yaml --seed 1 --replays 10
 
 #include <CLI/CLI.hpp>
 
@@ -39,7 +46,7 @@ using Clock = std::chrono::steady_clock;
 
 struct Replay {
   bool solved = false;
-  std::uint64_t iterations = 0, search_checks = 0;
+  std::uint64_t iterations = 0, search_checks = 0, checks = 0;  // checks: search + post
   double time_s = 0.0;
 };
 
@@ -78,79 +85,137 @@ void print(const char* planner, const std::vector<Replay>& rs) {
   std::printf("| %s | solved | %d of %zu | | | | | |\n", planner, solved, rs.size());
 }
 
-int run(const std::string& file, std::uint64_t seed, int task, int replays, double time_limit_s,
-        const std::vector<std::string>& agp_settings) {
+// Totals over tasks of replay 0 (the benchmark's draws) and of the per-task means.
+struct Totals {
+  double bench_checks = 0, mean_checks = 0, bench_s = 0, mean_s = 0;
+  int solved = 0, replays = 0;
+  void add(const std::vector<Replay>& rs) {
+    bench_checks += static_cast<double>(rs.front().checks);
+    bench_s += rs.front().time_s;
+    for (const Replay& r : rs) {
+      mean_checks += static_cast<double>(r.checks) / static_cast<double>(rs.size());
+      mean_s += r.time_s / static_cast<double>(rs.size());
+      solved += r.solved ? 1 : 0;
+    }
+    replays += static_cast<int>(rs.size());
+  }
+};
+
+int run(const std::string& file, std::uint64_t seed, int task, int tasks_given, int replays,
+        double time_limit_s, const std::vector<std::string>& agp_settings) {
   const Scenario sc = load_scenario(file);
-  AGP_DEMAND(task >= 0, "--task must be >= 0, got " << task);
+  const bool all = task < 0;
+  const int n = all ? (tasks_given > 0 ? tasks_given : sc.task_count) : task + 1;
+  AGP_DEMAND(n >= 1, "no task to replay (--tasks " << tasks_given << ")");
   AGP_DEMAND(replays >= 1, "--replays must be >= 1, got " << replays);
   std::vector<Task> tasks;
   {
     TaskGenerator generator(sc);
-    tasks = generator.make_range(seed, 0, task + 1);
+    tasks = generator.make_range(seed, 0, n);
   }
   CollisionChecker checker(sc.model, sc.group, sc.collision, sc.disabled_collisions);
   checker.set_attached(sc.attached);
   const auto seed_of = [&](int i, int r) {
     return Rng::derive(seed, static_cast<std::uint64_t>(i)).next() + static_cast<std::uint64_t>(r);
   };
-  const Task& t = tasks[static_cast<std::size_t>(task)];
-  const ConfigView start(t.start.data(), static_cast<std::size_t>(t.start.size()));
-  const ConfigView goal(t.goal.data(), static_cast<std::size_t>(t.goal.size()));
 
-  std::vector<Replay> rrt;
-  {
-    PlannerSettings ps;
-    ps.time_limit_s = time_limit_s;
-    DefaultWorkspace<ConfigSpace> ws;
+  PlannerSettings ps;
+  ps.time_limit_s = time_limit_s;
+  DefaultWorkspace<ConfigSpace> ws;
+  TaskDatabaseOptions db_options;
+  AgpSettings settings;
+  settings.scenario = sc.name;
+  settings.planning.planner.time_limit_s = time_limit_s;
+  for (const std::string& kv : sc.agp_settings) apply_agp_setting(kv, settings, db_options);
+  for (const std::string& kv : agp_settings) apply_agp_setting(kv, settings, db_options);
+  TaskDatabase db(":memory:", checker.space(), model_signature(sc.model, sc.group), db_options);
+  AgpPlanner planner(sc.model, sc.group, db, settings);
+  const std::uint64_t min_search = settings.conciseness.min_search_iterations;
+
+  Totals rrt_totals, agp_totals;
+  std::vector<Replay> rrt, agp;
+  std::size_t entries = 0;
+  for (int i = all ? 0 : task; i < n; ++i) {
+    const Task& t = tasks[static_cast<std::size_t>(i)];
+    const ConfigView start(t.start.data(), static_cast<std::size_t>(t.start.size()));
+    const ConfigView goal(t.goal.data(), static_cast<std::size_t>(t.goal.size()));
     checker.set_environment(t.environment);
+    if (!all) {
+      // AGP learns from the tasks before, as in agp bench (replay 0 of each).
+      for (int k = 0; k < task; ++k) {
+        const Task& tk = tasks[static_cast<std::size_t>(k)];
+        checker.set_environment(tk.environment);
+        planner.plan(checker, tk.environment,
+                     ConfigView(tk.start.data(), static_cast<std::size_t>(tk.start.size())),
+                     ConfigView(tk.goal.data(), static_cast<std::size_t>(tk.goal.size())),
+                     seed_of(k, 0));
+      }
+      checker.set_environment(t.environment);
+    }
+    entries = db.size();
+    rrt.clear();
+    agp.clear();
     for (int r = 0; r < replays; ++r) {
-      ps.seed = seed_of(task, r);
+      ps.seed = seed_of(i, r);
       const auto t0 = Clock::now();
       const PlannerResult res = rrt_connect(checker.space(), checker, start, goal, ps, ws);
       rrt.push_back({res.solved(), res.stats.iterations, res.stats.search_collision_checks,
+                     res.stats.collision_checks, seconds_since(t0)});
+    }
+    // Replays 1.. first with the database frozen (no search is long enough to be stored, so
+    // nothing is extracted either), then replay 0 as agp bench runs it, learning.
+    planner.settings().conciseness.min_search_iterations = ~0ull;
+    agp.resize(1);
+    for (int r = 1; r < replays; ++r) {
+      const auto t0 = Clock::now();
+      const AgpResult res = planner.plan(checker, t.environment, start, goal, seed_of(i, r));
+      agp.push_back({res.solved(), res.plan.stats.iterations,
+                     res.plan.stats.search_collision_checks, res.plan.stats.collision_checks,
                      seconds_since(t0)});
     }
-  }
-
-  std::vector<Replay> agp;
-  std::size_t entries = 0;
-  {
-    TaskDatabaseOptions db_options;
-    AgpSettings settings;
-    settings.scenario = sc.name;
-    settings.planning.planner.time_limit_s = time_limit_s;
-    for (const std::string& kv : sc.agp_settings) apply_agp_setting(kv, settings, db_options);
-    for (const std::string& kv : agp_settings) apply_agp_setting(kv, settings, db_options);
-    TaskDatabase db(":memory:", checker.space(), model_signature(sc.model, sc.group), db_options);
-    AgpPlanner planner(sc.model, sc.group, db, settings);
-    for (int i = 0; i < task; ++i) {
-      const Task& ti = tasks[static_cast<std::size_t>(i)];
-      checker.set_environment(ti.environment);
-      planner.plan(checker, ti.environment,
-                   ConfigView(ti.start.data(), static_cast<std::size_t>(ti.start.size())),
-                   ConfigView(ti.goal.data(), static_cast<std::size_t>(ti.goal.size())),
-                   seed_of(i, 0));
-    }
-    entries = db.size();
-    // Frozen: no search is long enough to be stored (so nothing is extracted either).
-    planner.settings().conciseness.min_search_iterations = ~0ull;
-    checker.set_environment(t.environment);
-    for (int r = 0; r < replays; ++r) {
+    planner.settings().conciseness.min_search_iterations = all ? min_search : ~0ull;
+    {
       const auto t0 = Clock::now();
-      const AgpResult res = planner.plan(checker, t.environment, start, goal, seed_of(task, r));
-      agp.push_back({res.solved(), res.plan.stats.iterations,
-                     res.plan.stats.search_collision_checks, seconds_since(t0)});
+      const AgpResult res = planner.plan(checker, t.environment, start, goal, seed_of(i, 0));
+      // Lines 1-2 only, as the frozen replays: its extraction and insert are left out.
+      const double spent = seconds_since(t0) - res.extract_time_s - res.insert_time_s;
+      agp[0] = {res.solved(), res.plan.stats.iterations, res.plan.stats.search_collision_checks,
+                res.plan.stats.collision_checks, spent};
     }
+    planner.settings().conciseness.min_search_iterations = min_search;
+    rrt_totals.add(rrt);
+    agp_totals.add(agp);
   }
 
+  if (!all) {
+    std::printf(
+        "%s, seed %llu, task %d: %d replays, planner seeds from the benchmark's own; AGP "
+        "after tasks 0-%d, database of %zu tasks (frozen)\n\n",
+        sc.name.c_str(), static_cast<unsigned long long>(seed), task, replays, task - 1, entries);
+    std::printf("| planner | | replay 0 (agp bench's) | min | median | mean | p90 | max |\n");
+    std::printf("|---|---|---:|---:|---:|---:|---:|---:|\n");
+    print("rrtconnect", rrt);
+    print("agp", agp);
+    return 0;
+  }
   std::printf(
-      "%s, seed %llu, task %d: %d replays, planner seeds from the benchmark's own; AGP "
-      "after tasks 0-%d, database of %zu tasks (frozen)\n\n",
-      sc.name.c_str(), static_cast<unsigned long long>(seed), task, replays, task - 1, entries);
-  std::printf("| planner | | replay 0 (agp bench's) | min | median | mean | p90 | max |\n");
-  std::printf("|---|---|---:|---:|---:|---:|---:|---:|\n");
-  print("rrtconnect", rrt);
-  print("agp", agp);
+      "%s, seed %llu, tasks 0-%d: %d replays each, planner seeds from the benchmark's "
+      "own; AGP's database learns from replay 0 of each task, as in agp bench (%zu tasks "
+      "at the end)\n\n",
+      sc.name.c_str(), static_cast<unsigned long long>(seed), n - 1, replays, db.size());
+  std::printf("| | RRT-Connect | AGP | AGP / RRT-Connect |\n|---|---:|---:|---:|\n");
+  const auto row = [](const char* what, double r, double a, int decimals) {
+    std::printf("| %s | %.*f | %.*f | %.2f |\n", what, decimals, r, decimals, a,
+                r > 0 ? a / r : 0.0);
+  };
+  row("checks per task, replay 0 (agp bench's draws)", rrt_totals.bench_checks / n,
+      agp_totals.bench_checks / n, 0);
+  row("checks per task, mean over the replays", rrt_totals.mean_checks / n,
+      agp_totals.mean_checks / n, 0);
+  row("total s, replay 0", rrt_totals.bench_s, agp_totals.bench_s, 3);
+  row("total s, mean over the replays", rrt_totals.mean_s, agp_totals.mean_s, 3);
+  std::printf("| solved | %d of %d | %d of %d | |\n", rrt_totals.solved, rrt_totals.replays,
+              agp_totals.solved, agp_totals.replays);
   return 0;
 }
 
@@ -160,18 +225,21 @@ int main(int argc, char** argv) {
   CLI::App app{"Plan one task of a scenario's sequence many times with different planner seeds"};
   std::string scenario;
   std::uint64_t seed = 1;
-  int task = 0, replays = 30;
+  int task = -1, tasks = 0, replays = 30;
   double time_limit_s = 5.0;
   std::vector<std::string> agp_settings;
   app.add_option("--scenario", scenario, "scenario file")->required();
   app.add_option("--seed", seed, "task sequence seed (agp bench --seed)");
-  app.add_option("--task", task, "the task to replay (0-based)")->required();
+  app.add_option("--task", task, "the task to replay (0-based); omitted: every task");
+  app.add_option("--tasks", tasks,
+                 "without --task: tasks of the sequence (default: the "
+                 "scenario's count)");
   app.add_option("--replays", replays, "planner seeds per planner");
   app.add_option("--time-limit", time_limit_s, "seconds per query");
   app.add_option("--agp", agp_settings, "AGP setting KEY=VALUE (as agp bench --agp)");
   CLI11_PARSE(app, argc, argv);
   try {
-    return run(scenario, seed, task, replays, time_limit_s, agp_settings);
+    return run(scenario, seed, task, tasks, replays, time_limit_s, agp_settings);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "task_replay: %s\n", e.what());
     return 1;

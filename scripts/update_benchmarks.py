@@ -400,12 +400,19 @@ def seeds_block():
 REPLAY_SCENES = ["thesis_c", "thesis_d"]
 REPLAY_TASKS = 2  # per scene: the longest of the seed-1 run
 REPLAYS = int(os.environ.get("AGP_REPLAYS", "30"))
+SEQUENCE_REPLAYS = int(os.environ.get("AGP_SEQUENCE_REPLAYS", "10"))
 
 
 def replay_block():
-    """The longest tasks of the seed-1 runs replanned over many planner seeds (bench/
-    task_replay.cpp): how far one run's draw of a heavy-tailed task is from its typical cost."""
+    """The seed-1 sequences and their longest tasks replanned over many planner seeds (bench/
+    task_replay.cpp): what a sequence costs in expectation over the planners' seeds, and how
+    far one run's draw of a heavy-tailed task is from its typical cost."""
     cmds, parts = [], []
+    for s in THESIS:
+        cmd = [os.path.join(BIN, "task_replay"), "--scenario", f"scenarios/{s}.yaml", "--seed",
+               "1", "--tasks", str(TASKS), "--replays", str(SEQUENCE_REPLAYS)]
+        cmds.append(short(cmd))
+        parts.append(run(cmd))
     for s in REPLAY_SCENES:
         d = os.path.join(OUT, s)  # the planning block's run
         if not os.path.exists(os.path.join(d, "tasks.csv")):
@@ -423,7 +430,14 @@ def replay_block():
                    "--seed", "1", "--task", str(k), "--replays", str(REPLAYS)]
             cmds.append(short(cmd))
             parts.append(run(cmd))
-    note = ("\nEach table: one task of the planning block's seed-1 run (the scene's tasks with the "
+    note = ("\nThe first tables: every task of the seed-1 sequence of each thesis scene planned "
+            f"{SEQUENCE_REPLAYS} times by each planner, and the sums over the tasks of the "
+            "benchmark's own draws (replay 0) and of each task's mean over the replays: what the "
+            "sequence costs in expectation over the planners' seeds. Checks are the query's "
+            "(`collision_checks`: search and post-processing); AGP's figures leave out attractor "
+            "extraction and the insert in every replay, replay 0 included (the planning block "
+            "gives their share). Then the longest tasks alone.\n\n"
+            "Each table: one task of the planning block's seed-1 run (the scene's tasks with the "
             "most search checks by either planner), planned again with "
             f"{REPLAYS} planner seeds, the first being the one agp bench gave it (replay 0). AGP "
             "replays it with its database as it stood at that task, frozen. Search checks: "
