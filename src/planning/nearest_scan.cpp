@@ -9,6 +9,10 @@
 
 #include <cstring>
 
+#if defined(__x86_64__) && defined(__GNUC__)
+#include <immintrin.h>
+#endif
+
 #include "agp/core/error.hpp"
 #include "agp/planning/nearest_neighbors.hpp"
 
@@ -53,8 +57,146 @@ __attribute__((target("avx512f"))) void scan_avx512(const double* blocks, std::s
 }
 #endif
 
+// The nodes of the last, partial block (indices from `first` to n - 1) one by one, with the
+// scan's operations in its order, into the running best (strictly smaller only: they come after
+// every node before them).
+[[gnu::always_inline]] inline void tail(const double* blocks, std::size_t first, std::size_t n,
+                                        std::size_t num_real, const double* q, const double* w,
+                                        std::size_t& best, double& best_d) {
+  const double* x = blocks + (first / kBlockLanes) * num_real * kBlockLanes;
+  for (std::size_t i = first; i < n; ++i) {
+    const std::size_t lane = i % kBlockLanes;
+    double s = 0.0;
+    for (std::size_t k = 0; k < num_real; ++k) {
+      const double d = q[k] - x[k * kBlockLanes + lane];
+      s += w[k] * d * d;
+    }
+    if (s < best_d) {
+      best_d = s;
+      best = i;
+    }
+  }
+}
+
+std::size_t nearest_base(const double* blocks, std::size_t n, std::size_t num_real, const double* q,
+                         const double* w, double* best_distance) {
+  std::size_t best = n;
+  double best_d = *best_distance;
+  double d[kBlockLanes];
+  const std::size_t full = n / kBlockLanes;
+  for (std::size_t b = 0; b < full; ++b) {
+    scan(blocks + b * num_real * kBlockLanes, 1, num_real, q, w, d);
+    for (std::size_t l = 0; l < kBlockLanes; ++l) {
+      if (d[l] < best_d) {
+        best_d = d[l];
+        best = b * kBlockLanes + l;
+      }
+    }
+  }
+  tail(blocks, full * kBlockLanes, n, num_real, q, w, best, best_d);
+  *best_distance = best_d;
+  return best;
+}
+
+#ifdef AGP_NEAREST_SCAN_X86
+// Running minimum per lane and the block where it was found, updated on strictly smaller
+// distances only (so each lane keeps its earliest block on ties); then the lanes are reduced to
+// the smallest distance and, among equal ones, the lowest node index: the scalar scan's answer.
+void reduce_lanes(const double* m, const double* blk, std::size_t& best, double& best_d) {
+  for (std::size_t l = 0; l < kBlockLanes; ++l) {
+    if (!(blk[l] >= 0.0)) continue;  // lane never updated
+    const std::size_t i = static_cast<std::size_t>(blk[l]) * kBlockLanes + l;
+    if (m[l] < best_d || (m[l] == best_d && i < best)) {
+      best_d = m[l];
+      best = i;
+    }
+  }
+}
+
+__attribute__((target("avx512f"))) std::size_t nearest_avx512(const double* blocks, std::size_t n,
+                                                              std::size_t num_real, const double* q,
+                                                              const double* w,
+                                                              double* best_distance) {
+  const std::size_t full = n / kBlockLanes;
+  __m512d m = _mm512_set1_pd(*best_distance);
+  __m512d blk = _mm512_set1_pd(-1.0);  // block index of each lane's minimum (exact as double)
+  for (std::size_t b = 0; b < full; ++b) {
+    const double* x = blocks + b * num_real * kBlockLanes;
+    __m512d s = _mm512_setzero_pd();
+    for (std::size_t k = 0; k < num_real; ++k) {
+      const __m512d d = _mm512_sub_pd(_mm512_set1_pd(q[k]), _mm512_loadu_pd(x + k * kBlockLanes));
+      s = _mm512_add_pd(s, _mm512_mul_pd(_mm512_mul_pd(_mm512_set1_pd(w[k]), d), d));
+    }
+    const __mmask8 lt = _mm512_cmp_pd_mask(s, m, _CMP_LT_OQ);
+    m = _mm512_mask_blend_pd(lt, m, s);
+    blk = _mm512_mask_blend_pd(lt, blk, _mm512_set1_pd(static_cast<double>(b)));
+  }
+  alignas(64) double mv[kBlockLanes], bv[kBlockLanes];
+  _mm512_store_pd(mv, m);
+  _mm512_store_pd(bv, blk);
+  std::size_t best = n;
+  double best_d = *best_distance;
+  reduce_lanes(mv, bv, best, best_d);
+  tail(blocks, full * kBlockLanes, n, num_real, q, w, best, best_d);
+  *best_distance = best_d;
+  return best;
+}
+
+__attribute__((target("avx"))) std::size_t nearest_avx(const double* blocks, std::size_t n,
+                                                       std::size_t num_real, const double* q,
+                                                       const double* w, double* best_distance) {
+  const std::size_t full = n / kBlockLanes;
+  __m256d m0 = _mm256_set1_pd(*best_distance), m1 = m0;
+  __m256d b0 = _mm256_set1_pd(-1.0), b1 = b0;
+  for (std::size_t b = 0; b < full; ++b) {
+    const double* x = blocks + b * num_real * kBlockLanes;
+    __m256d s0 = _mm256_setzero_pd(), s1 = _mm256_setzero_pd();
+    for (std::size_t k = 0; k < num_real; ++k) {
+      const __m256d qk = _mm256_set1_pd(q[k]), wk = _mm256_set1_pd(w[k]);
+      const __m256d d0 = _mm256_sub_pd(qk, _mm256_loadu_pd(x + k * kBlockLanes));
+      const __m256d d1 = _mm256_sub_pd(qk, _mm256_loadu_pd(x + k * kBlockLanes + 4));
+      s0 = _mm256_add_pd(s0, _mm256_mul_pd(_mm256_mul_pd(wk, d0), d0));
+      s1 = _mm256_add_pd(s1, _mm256_mul_pd(_mm256_mul_pd(wk, d1), d1));
+    }
+    const __m256d bb = _mm256_set1_pd(static_cast<double>(b));
+    const __m256d lt0 = _mm256_cmp_pd(s0, m0, _CMP_LT_OQ);
+    const __m256d lt1 = _mm256_cmp_pd(s1, m1, _CMP_LT_OQ);
+    m0 = _mm256_blendv_pd(m0, s0, lt0);
+    m1 = _mm256_blendv_pd(m1, s1, lt1);
+    b0 = _mm256_blendv_pd(b0, bb, lt0);
+    b1 = _mm256_blendv_pd(b1, bb, lt1);
+  }
+  alignas(32) double mv[kBlockLanes], bv[kBlockLanes];
+  _mm256_store_pd(mv, m0);
+  _mm256_store_pd(mv + 4, m1);
+  _mm256_store_pd(bv, b0);
+  _mm256_store_pd(bv + 4, b1);
+  std::size_t best = n;
+  double best_d = *best_distance;
+  reduce_lanes(mv, bv, best, best_d);
+  tail(blocks, full * kBlockLanes, n, num_real, q, w, best, best_d);
+  *best_distance = best_d;
+  return best;
+}
+#endif
+
 using ScanFn = void (*)(const double*, std::size_t, std::size_t, const double*, const double*,
                         double*);
+using NearestFn = std::size_t (*)(const double*, std::size_t, std::size_t, const double*,
+                                  const double*, double*);
+
+NearestFn nearest_for(ScanIsa isa) {
+  switch (isa) {
+#ifdef AGP_NEAREST_SCAN_X86
+    case ScanIsa::kAvx512:
+      return nearest_avx512;
+    case ScanIsa::kAvx:
+      return nearest_avx;
+#endif
+    default:
+      return nearest_base;
+  }
+}
 
 ScanFn scan_for(ScanIsa isa) {
   switch (isa) {
@@ -98,6 +240,19 @@ void block_distances(ScanIsa isa, const double* blocks, std::size_t num_blocks,
   AGP_DEMAND(scan_isa_available(isa),
              "nearest scan: this CPU has no " << (isa == ScanIsa::kAvx512 ? "AVX-512F" : "AVX"));
   scan_for(isa)(blocks, num_blocks, num_real, q, w, out);
+}
+
+std::size_t block_nearest(const double* blocks, std::size_t n, std::size_t num_real,
+                          const double* q, const double* w, double* best_distance) {
+  static const NearestFn fn = nearest_for(best_scan_isa());
+  return fn(blocks, n, num_real, q, w, best_distance);
+}
+
+std::size_t block_nearest(ScanIsa isa, const double* blocks, std::size_t n, std::size_t num_real,
+                          const double* q, const double* w, double* best_distance) {
+  AGP_DEMAND(scan_isa_available(isa),
+             "nearest scan: this CPU has no " << (isa == ScanIsa::kAvx512 ? "AVX-512F" : "AVX"));
+  return nearest_for(isa)(blocks, n, num_real, q, w, best_distance);
 }
 
 const char* scan_isa_name(ScanIsa isa) {

@@ -142,33 +142,37 @@ Tree mixed_tree(int n, Rng& rng) {
 TEST(NearestNeighbors, BlockScanIsBitIdenticalToTheLinearScan) {
   const JointMetric real_only({2.0, 0.7, 0.0, 1.0, 1.0, 0.3, 1.5, 0.5});
   const JointMetric mixed({2.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.5, 0.5}, {{2, 3.0}}, {{1, 0.7}});
-  for (const JointMetric* metric : {&real_only, &mixed}) {
-    for (int n : {1, 7, 8, 9, 100, 1500}) {
-      Rng rng(11 + static_cast<std::uint64_t>(n));
-      Tree tree = mixed_tree(n, rng);
-      for (NodeIndex i = 1; i < tree.size(); i += 5) tree.prune(i);
-      LinearNearest<JointMetric> linear(*metric);
-      BlockNearest block(*metric);
-      std::vector<double> q(8);
-      for (int k = 0; k < 200; ++k) {
-        if (k % 4 == 0) {  // query on an existing node: distance 0 and ties
-          const ConfigView p = tree.config(static_cast<NodeIndex>(rng.uniform_index(tree.size())));
-          q.assign(p.begin(), p.end());
-        } else {
-          for (double& v : q) v = rng.uniform(-3.0, 3.0);
+  // Without dead nodes and wrapped or quaternion terms the fused scan (block_nearest) answers.
+  for (const bool prune : {false, true})
+    for (const JointMetric* metric : {&real_only, &mixed}) {
+      for (int n : {1, 7, 8, 9, 100, 1500}) {
+        Rng rng(11 + static_cast<std::uint64_t>(n));
+        Tree tree = mixed_tree(n, rng);
+        if (prune)
+          for (NodeIndex i = 1; i < tree.size(); i += 5) tree.prune(i);
+        LinearNearest<JointMetric> linear(*metric);
+        BlockNearest block(*metric);
+        std::vector<double> q(8);
+        for (int k = 0; k < 200; ++k) {
+          if (k % 4 == 0) {  // query on an existing node: distance 0 and ties
+            const ConfigView p =
+                tree.config(static_cast<NodeIndex>(rng.uniform_index(tree.size())));
+            q.assign(p.begin(), p.end());
+          } else {
+            for (double& v : q) v = rng.uniform(-3.0, 3.0);
+          }
+          const Neighbor a = linear.nearest(tree, q);
+          const Neighbor b = block.nearest(tree, q);
+          ASSERT_EQ(b.index, a.index) << "n " << n << " query " << k;
+          ASSERT_EQ(std::bit_cast<std::uint64_t>(b.distance_squared),
+                    std::bit_cast<std::uint64_t>(a.distance_squared))
+              << "n " << n << " query " << k;
+          if (k % 50 == 49) tree.add(q, 0);  // grows between queries
         }
-        const Neighbor a = linear.nearest(tree, q);
-        const Neighbor b = block.nearest(tree, q);
-        ASSERT_EQ(b.index, a.index) << "n " << n << " query " << k;
-        ASSERT_EQ(std::bit_cast<std::uint64_t>(b.distance_squared),
-                  std::bit_cast<std::uint64_t>(a.distance_squared))
-            << "n " << n << " query " << k;
-        if (k % 50 == 49) tree.add(q, 0);  // grows between queries
+        Tree smaller = mixed_tree(3, rng);  // a reset to a smaller tree is re-read
+        EXPECT_EQ(block.nearest(smaller, q).index, linear.nearest(smaller, q).index);
       }
-      Tree smaller = mixed_tree(3, rng);  // a reset to a smaller tree is re-read
-      EXPECT_EQ(block.nearest(smaller, q).index, linear.nearest(smaller, q).index);
     }
-  }
 }
 
 // Each instruction-set build of the block kernel against a scalar evaluation of the same sums.
@@ -201,6 +205,61 @@ TEST(NearestNeighbors, BlockKernelIsTheSameOnEveryInstructionSet) {
     for (std::size_t i = 0; i < out.size(); ++i) {
       ASSERT_EQ(std::bit_cast<std::uint64_t>(out[i]), std::bit_cast<std::uint64_t>(expected[i]))
           << nearest_detail::scan_isa_name(isa) << " node " << i;
+    }
+  }
+  EXPECT_GE(tested, 1);
+}
+
+// The fused scan of each instruction set against the scalar argmin of the same sums: the lowest
+// index among the smallest distances below the bound, for sizes around the block width, with
+// duplicated nodes (ties within a lane and across lanes) and a bound that excludes everything.
+TEST(NearestNeighbors, FusedBlockNearestIsTheScalarArgminOnEveryInstructionSet) {
+  constexpr std::size_t kReal = 7, kL = nearest_detail::kBlockLanes;
+  using nearest_detail::ScanIsa;
+  int tested = 0;
+  for (std::size_t n : {1u, 7u, 8u, 9u, 16u, 17u, 100u, 1001u}) {
+    Rng rng(3 + n);
+    const std::size_t blocks_n = (n + kL - 1) / kL;
+    std::vector<double> blocks(blocks_n * kReal * kL, 0.0), q(kReal), w(kReal);
+    for (std::size_t i = 0; i < n; ++i) {
+      // Every third node repeats an earlier one: equal distances in other lanes and blocks.
+      const std::size_t src = (i % 3 == 2) ? rng.uniform_index(i) : i;
+      for (std::size_t k = 0; k < kReal; ++k) {
+        const double v =
+            src == i ? rng.uniform(-3.0, 3.0) : blocks[((src / kL) * kReal + k) * kL + src % kL];
+        blocks[((i / kL) * kReal + k) * kL + i % kL] = v;
+      }
+    }
+    for (std::size_t k = 0; k < kReal; ++k) w[k] = rng.uniform(0.1, 2.0);
+    for (int query = 0; query < 50; ++query) {
+      const bool on_node = query % 2 == 0;  // distance 0, tied with its duplicates
+      const std::size_t at = rng.uniform_index(n);
+      for (std::size_t k = 0; k < kReal; ++k)
+        q[k] = on_node ? blocks[((at / kL) * kReal + k) * kL + at % kL] : rng.uniform(-3.0, 3.0);
+      const double bound = query == 7 ? 0.0 : std::numeric_limits<double>::infinity();
+      std::size_t expected = n;
+      double expected_d = bound;
+      for (std::size_t i = 0; i < n; ++i) {
+        double s = 0.0;
+        for (std::size_t k = 0; k < kReal; ++k) {
+          const double d = q[k] - blocks[((i / kL) * kReal + k) * kL + i % kL];
+          s += w[k] * d * d;
+        }
+        if (s < expected_d) {
+          expected_d = s;
+          expected = i;
+        }
+      }
+      for (ScanIsa isa : {ScanIsa::kBase, ScanIsa::kAvx, ScanIsa::kAvx512}) {
+        if (!nearest_detail::scan_isa_available(isa)) continue;
+        ++tested;
+        double got_d = bound;
+        const std::size_t got =
+            nearest_detail::block_nearest(isa, blocks.data(), n, kReal, q.data(), w.data(), &got_d);
+        ASSERT_EQ(got, expected) << nearest_detail::scan_isa_name(isa) << " n " << n;
+        ASSERT_EQ(std::bit_cast<std::uint64_t>(got_d), std::bit_cast<std::uint64_t>(expected_d))
+            << nearest_detail::scan_isa_name(isa) << " n " << n;
+      }
     }
   }
   EXPECT_GE(tested, 1);

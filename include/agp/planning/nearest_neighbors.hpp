@@ -315,6 +315,13 @@ void block_distances(const double* blocks, std::size_t num_blocks, std::size_t n
 // The same with a chosen instruction set (tests compare them); demands scan_isa_available().
 void block_distances(ScanIsa isa, const double* blocks, std::size_t num_blocks,
                      std::size_t num_real, const double* q, const double* w, double* out);
+// The nearest of nodes 0 .. n-1 by the same distances, fused with the scan (a running minimum
+// per lane, no distance stored): the lowest index among those with the smallest distance below
+// *best_distance, which receives that distance; n when none is below it.
+std::size_t block_nearest(const double* blocks, std::size_t n, std::size_t num_real,
+                          const double* q, const double* w, double* best_distance);
+std::size_t block_nearest(ScanIsa isa, const double* blocks, std::size_t n, std::size_t num_real,
+                          const double* q, const double* w, double* best_distance);
 ScanIsa best_scan_isa();
 bool scan_isa_available(ScanIsa isa);
 const char* scan_isa_name(ScanIsa isa);
@@ -362,11 +369,19 @@ class BlockNearest {
   Neighbor nearest(const Tree& tree, ConfigView q) const {
     sync(tree);
     const std::size_t n = tree.size();
+    for (std::size_t k = 0; k < real_.size(); ++k) q_real_[k] = q[real_[k]];
+    if (!has_rest_ && tree.num_alive() == n) {
+      // The real part is the whole distance and every node counts: the fused scan.
+      Neighbor best;
+      const std::size_t i = nearest_detail::block_nearest(
+          blocks_.data(), n, real_.size(), q_real_.data(), w_real_.data(), &best.distance_squared);
+      if (i < n) best.index = static_cast<NodeIndex>(i);
+      return best;
+    }
     const std::size_t num_blocks =
         (n + nearest_detail::kBlockLanes - 1) / nearest_detail::kBlockLanes;
     if (dist_.size() < num_blocks * nearest_detail::kBlockLanes)
       dist_.resize(num_blocks * nearest_detail::kBlockLanes);
-    for (std::size_t k = 0; k < real_.size(); ++k) q_real_[k] = q[real_[k]];
     nearest_detail::block_distances(blocks_.data(), num_blocks, real_.size(), q_real_.data(),
                                     w_real_.data(), dist_.data());
     const std::uint8_t* alive = tree.alive_flags();
