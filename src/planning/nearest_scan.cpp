@@ -7,7 +7,10 @@
 // (-ffp-contract=off on this file, CMakeLists.txt), so the distances, hence the nearest node,
 // the tree and the path, are bit-identical to the scalar scan on any x86-64 CPU.
 
+#include <algorithm>
+#include <cmath>
 #include <cstring>
+#include <limits>
 
 #if defined(__x86_64__) && defined(__GNUC__)
 #include <immintrin.h>
@@ -18,6 +21,15 @@
 
 namespace agp::nearest_detail {
 namespace {
+
+// Nodes scanned exactly before the filter starts (a multiple of kFilterLanes).
+constexpr std::size_t kFilterHead = 128;
+static_assert(kFilterHead % kFilterLanes == 0);
+
+struct FilterParams {
+  double delta_sqrt_w = 0.0;  // bound of the coordinate differences' rounding, times sqrt(W)
+  double relative = 1.0;      // 1 + the relative rounding of the float products and sums
+};
 
 using V8 = double __attribute__((vector_size(8 * sizeof(double))));
 static_assert(sizeof(V8) == kBlockLanes * sizeof(double));
@@ -57,14 +69,13 @@ __attribute__((target("avx512f"))) void scan_avx512(const double* blocks, std::s
 }
 #endif
 
-// The nodes of the last, partial block (indices from `first` to n - 1) one by one, with the
-// scan's operations in its order, into the running best (strictly smaller only: they come after
-// every node before them).
+// Nodes `first` to n - 1 one by one, with the scan's operations in its order, into the running
+// best (strictly smaller only: they come after every node before them).
 [[gnu::always_inline]] inline void tail(const double* blocks, std::size_t first, std::size_t n,
                                         std::size_t num_real, const double* q, const double* w,
                                         std::size_t& best, double& best_d) {
-  const double* x = blocks + (first / kBlockLanes) * num_real * kBlockLanes;
   for (std::size_t i = first; i < n; ++i) {
+    const double* x = blocks + (i / kBlockLanes) * num_real * kBlockLanes;
     const std::size_t lane = i % kBlockLanes;
     double s = 0.0;
     for (std::size_t k = 0; k < num_real; ++k) {
@@ -180,6 +191,84 @@ __attribute__((target("avx"))) std::size_t nearest_avx(const double* blocks, std
 }
 #endif
 
+// The single-precision filter of block_nearest_filtered (see the header): the bound on a node's
+// float distance that any node nearer than `best_d` stays under, rounded up to a float.
+float filter_bound(double best_d, const FilterParams& f) {
+  if (!(best_d < std::numeric_limits<double>::infinity()))
+    return std::numeric_limits<float>::infinity();
+  const double r = std::sqrt(best_d) + f.delta_sqrt_w;
+  const double t = f.relative * r * r;
+  float tf = static_cast<float>(t);
+  if (static_cast<double>(tf) < t) tf = std::nextafter(tf, std::numeric_limits<float>::infinity());
+  return tf;
+}
+
+// The exact distances (the double mirror, as the scan computes them) of the nodes of a float
+// block that passed the filter (bit l: node base + l), in index order, into the best; true when
+// the best improved, so that the bound must be tightened.
+[[gnu::always_inline]] inline bool recheck(unsigned pass, std::size_t base, const double* blocks,
+                                           std::size_t num_real, const double* q, const double* w,
+                                           std::size_t& best, double& best_d) {
+  const double before = best_d;
+  for (; pass != 0; pass &= pass - 1) {
+    const std::size_t i = base + static_cast<std::size_t>(__builtin_ctz(pass));
+    tail(blocks, i, i + 1, num_real, q, w, best, best_d);
+  }
+  return best_d < before;
+}
+
+#ifdef AGP_NEAREST_SCAN_X86
+// From node `first` (a multiple of kFilterLanes) on, into the running best (`best`, best_d).
+__attribute__((target("avx512f"))) void filtered_avx512(const float* fblocks, const double* blocks,
+                                                        std::size_t first, std::size_t n,
+                                                        std::size_t num_real, const double* q,
+                                                        const double* w, const float* qf,
+                                                        const float* wf, const FilterParams& f,
+                                                        std::size_t& best, double& best_d) {
+  const std::size_t full = n / kFilterLanes;
+  __m512 bound = _mm512_set1_ps(filter_bound(best_d, f));
+  for (std::size_t b = first / kFilterLanes; b < full; ++b) {
+    const float* x = fblocks + b * num_real * kFilterLanes;
+    __m512 s = _mm512_setzero_ps();
+    for (std::size_t k = 0; k < num_real; ++k) {
+      const __m512 d = _mm512_sub_ps(_mm512_set1_ps(qf[k]), _mm512_loadu_ps(x + k * kFilterLanes));
+      s = _mm512_add_ps(s, _mm512_mul_ps(_mm512_mul_ps(_mm512_set1_ps(wf[k]), d), d));
+    }
+    unsigned pass = _mm512_cmp_ps_mask(s, bound, _CMP_LE_OQ);
+    if (pass != 0 && recheck(pass, b * kFilterLanes, blocks, num_real, q, w, best, best_d))
+      bound = _mm512_set1_ps(filter_bound(best_d, f));
+  }
+  tail(blocks, std::max(first, full * kFilterLanes), n, num_real, q, w, best, best_d);
+}
+
+__attribute__((target("avx"))) void filtered_avx(const float* fblocks, const double* blocks,
+                                                 std::size_t first, std::size_t n,
+                                                 std::size_t num_real, const double* q,
+                                                 const double* w, const float* qf, const float* wf,
+                                                 const FilterParams& f, std::size_t& best,
+                                                 double& best_d) {
+  const std::size_t full = n / kFilterLanes;
+  __m256 bound = _mm256_set1_ps(filter_bound(best_d, f));
+  for (std::size_t b = first / kFilterLanes; b < full; ++b) {
+    const float* x = fblocks + b * num_real * kFilterLanes;
+    __m256 s0 = _mm256_setzero_ps(), s1 = _mm256_setzero_ps();
+    for (std::size_t k = 0; k < num_real; ++k) {
+      const __m256 qk = _mm256_set1_ps(qf[k]), wk = _mm256_set1_ps(wf[k]);
+      const __m256 d0 = _mm256_sub_ps(qk, _mm256_loadu_ps(x + k * kFilterLanes));
+      const __m256 d1 = _mm256_sub_ps(qk, _mm256_loadu_ps(x + k * kFilterLanes + 8));
+      s0 = _mm256_add_ps(s0, _mm256_mul_ps(_mm256_mul_ps(wk, d0), d0));
+      s1 = _mm256_add_ps(s1, _mm256_mul_ps(_mm256_mul_ps(wk, d1), d1));
+    }
+    unsigned pass =
+        static_cast<unsigned>(_mm256_movemask_ps(_mm256_cmp_ps(s0, bound, _CMP_LE_OQ))) |
+        (static_cast<unsigned>(_mm256_movemask_ps(_mm256_cmp_ps(s1, bound, _CMP_LE_OQ))) << 8);
+    if (pass != 0 && recheck(pass, b * kFilterLanes, blocks, num_real, q, w, best, best_d))
+      bound = _mm256_set1_ps(filter_bound(best_d, f));
+  }
+  tail(blocks, std::max(first, full * kFilterLanes), n, num_real, q, w, best, best_d);
+}
+#endif
+
 using ScanFn = void (*)(const double*, std::size_t, std::size_t, const double*, const double*,
                         double*);
 using NearestFn = std::size_t (*)(const double*, std::size_t, std::size_t, const double*,
@@ -253,6 +342,61 @@ std::size_t block_nearest(ScanIsa isa, const double* blocks, std::size_t n, std:
   AGP_DEMAND(scan_isa_available(isa),
              "nearest scan: this CPU has no " << (isa == ScanIsa::kAvx512 ? "AVX-512F" : "AVX"));
   return nearest_for(isa)(blocks, n, num_real, q, w, best_distance);
+}
+
+std::size_t block_nearest_filtered(ScanIsa isa, const float* fblocks, const double* blocks,
+                                   std::size_t n, std::size_t num_real, const double* q,
+                                   const double* w, double max_abs, double weight_sum,
+                                   double* best_distance) {
+  AGP_DEMAND(scan_isa_available(isa),
+             "nearest scan: this CPU has no " << (isa == ScanIsa::kAvx512 ? "AVX-512F" : "AVX"));
+  constexpr double kU = 0x1p-24;  // unit roundoff of float
+  float qf[kFilterMaxReal], wf[kFilterMaxReal];
+  bool bounded = max_abs < 1e30 && weight_sum < 1e30;  // false for NaN too
+  double m = max_abs;
+  for (std::size_t k = 0; k < num_real && bounded; ++k) {
+    bounded = std::abs(q[k]) < 1e30;
+    m = std::max(m, std::abs(q[k]));
+  }
+  // No filter for what it cannot bound: the exact fused scan answers (same answer).
+  if (isa == ScanIsa::kBase || num_real > kFilterMaxReal || !bounded)
+    return nearest_for(isa)(blocks, n, num_real, q, w, best_distance);
+  for (std::size_t k = 0; k < num_real; ++k) {
+    qf[k] = static_cast<float>(q[k]);
+    wf[k] = static_cast<float>(w[k]);
+  }
+  // Rounding the coordinates (u |x| each) and their difference (u |q_f - x_f|) moves a
+  // coordinate difference by at most delta = 4 u M (1 + u) (taken as 5 u M); by Minkowski the
+  // weighted sum of the float differences squared is at most (sqrt(exact) + delta sqrt(W))^2,
+  // and the float products and sums add a relative (num_real + 4) u (taken as + 6 u).
+  FilterParams f;
+  f.delta_sqrt_w = 5.0 * kU * m * std::sqrt(weight_sum);
+  f.relative = 1.0 + (static_cast<double>(num_real) + 6.0) * kU;
+#ifdef AGP_NEAREST_SCAN_X86
+  // The first nodes exactly (the fused double scan): the filter then starts from a bound close
+  // to the answer, so that few nodes pass it and need their exact distance.
+  const std::size_t head = std::min(n, kFilterHead);
+  std::size_t best = nearest_for(isa)(blocks, head, num_real, q, w, best_distance);
+  if (best == head) best = n;
+  double best_d = *best_distance;
+  if (head < n) {
+    if (isa == ScanIsa::kAvx512)
+      filtered_avx512(fblocks, blocks, head, n, num_real, q, w, qf, wf, f, best, best_d);
+    else
+      filtered_avx(fblocks, blocks, head, n, num_real, q, w, qf, wf, f, best, best_d);
+  }
+  *best_distance = best_d;
+  return best;
+#else
+  return nearest_for(isa)(blocks, n, num_real, q, w, best_distance);
+#endif
+}
+
+std::size_t block_nearest_filtered(const float* fblocks, const double* blocks, std::size_t n,
+                                   std::size_t num_real, const double* q, const double* w,
+                                   double max_abs, double weight_sum, double* best_distance) {
+  return block_nearest_filtered(best_scan_isa(), fblocks, blocks, n, num_real, q, w, max_abs,
+                                weight_sum, best_distance);
 }
 
 const char* scan_isa_name(ScanIsa isa) {

@@ -213,29 +213,41 @@ TEST(NearestNeighbors, BlockKernelIsTheSameOnEveryInstructionSet) {
 // The fused scan of each instruction set against the scalar argmin of the same sums: the lowest
 // index among the smallest distances below the bound, for sizes around the block width, with
 // duplicated nodes (ties within a lane and across lanes) and a bound that excludes everything.
+// Also with the single-precision filter in front (block_nearest_filtered).
 TEST(NearestNeighbors, FusedBlockNearestIsTheScalarArgminOnEveryInstructionSet) {
   constexpr std::size_t kReal = 7, kL = nearest_detail::kBlockLanes;
   using nearest_detail::ScanIsa;
   int tested = 0;
-  for (std::size_t n : {1u, 7u, 8u, 9u, 16u, 17u, 100u, 1001u}) {
+  for (std::size_t n : {1u, 7u, 8u, 9u, 16u, 17u, 33u, 100u, 1001u}) {
     Rng rng(3 + n);
     const std::size_t blocks_n = (n + kL - 1) / kL;
     std::vector<double> blocks(blocks_n * kReal * kL, 0.0), q(kReal), w(kReal);
+    constexpr std::size_t kF = nearest_detail::kFilterLanes;
+    std::vector<float> fblocks(((n + kF - 1) / kF) * kReal * kF, 0.0f);
+    double max_abs = 0.0;
     for (std::size_t i = 0; i < n; ++i) {
-      // Every third node repeats an earlier one: equal distances in other lanes and blocks.
-      const std::size_t src = (i % 3 == 2) ? rng.uniform_index(i) : i;
+      // Every third node repeats an earlier one (equal distances in other lanes and blocks),
+      // every fifth moves one by 1e-9 (distances that single precision cannot tell apart).
+      const std::size_t src = (i % 3 == 2 || i % 5 == 4) ? rng.uniform_index(i) : i;
       for (std::size_t k = 0; k < kReal; ++k) {
-        const double v =
+        double v =
             src == i ? rng.uniform(-3.0, 3.0) : blocks[((src / kL) * kReal + k) * kL + src % kL];
+        if (src != i && i % 5 == 4 && k == 0) v += 1e-9;
         blocks[((i / kL) * kReal + k) * kL + i % kL] = v;
+        fblocks[((i / kF) * kReal + k) * kF + i % kF] = static_cast<float>(v);
+        max_abs = std::max(max_abs, std::abs(v));
       }
     }
-    for (std::size_t k = 0; k < kReal; ++k) w[k] = rng.uniform(0.1, 2.0);
+    double weight_sum = 0.0;
+    for (std::size_t k = 0; k < kReal; ++k) weight_sum += (w[k] = rng.uniform(0.1, 2.0));
     for (int query = 0; query < 50; ++query) {
-      const bool on_node = query % 2 == 0;  // distance 0, tied with its duplicates
+      // On a node: distance 0, tied with its duplicates; next to one: a near-tie.
+      const bool on_node = query % 3 == 0, near_node = query % 3 == 1;
       const std::size_t at = rng.uniform_index(n);
-      for (std::size_t k = 0; k < kReal; ++k)
-        q[k] = on_node ? blocks[((at / kL) * kReal + k) * kL + at % kL] : rng.uniform(-3.0, 3.0);
+      for (std::size_t k = 0; k < kReal; ++k) {
+        const double x = blocks[((at / kL) * kReal + k) * kL + at % kL];
+        q[k] = on_node ? x : near_node ? x + 3e-10 : rng.uniform(-3.0, 3.0);
+      }
       const double bound = query == 7 ? 0.0 : std::numeric_limits<double>::infinity();
       std::size_t expected = n;
       double expected_d = bound;
@@ -259,6 +271,16 @@ TEST(NearestNeighbors, FusedBlockNearestIsTheScalarArgminOnEveryInstructionSet) 
         ASSERT_EQ(got, expected) << nearest_detail::scan_isa_name(isa) << " n " << n;
         ASSERT_EQ(std::bit_cast<std::uint64_t>(got_d), std::bit_cast<std::uint64_t>(expected_d))
             << nearest_detail::scan_isa_name(isa) << " n " << n;
+        // The single-precision filter in front of it: the same answer.
+        double filtered_d = bound;
+        const std::size_t filtered = nearest_detail::block_nearest_filtered(
+            isa, fblocks.data(), blocks.data(), n, kReal, q.data(), w.data(), max_abs, weight_sum,
+            &filtered_d);
+        ASSERT_EQ(filtered, expected)
+            << nearest_detail::scan_isa_name(isa) << " filtered, n " << n << " query " << query;
+        ASSERT_EQ(std::bit_cast<std::uint64_t>(filtered_d),
+                  std::bit_cast<std::uint64_t>(expected_d))
+            << nearest_detail::scan_isa_name(isa) << " filtered, n " << n;
       }
     }
   }

@@ -322,6 +322,24 @@ std::size_t block_nearest(const double* blocks, std::size_t n, std::size_t num_r
                           const double* q, const double* w, double* best_distance);
 std::size_t block_nearest(ScanIsa isa, const double* blocks, std::size_t n, std::size_t num_real,
                           const double* q, const double* w, double* best_distance);
+// block_nearest with a single-precision filter: the real coordinates are also mirrored as floats
+// in blocks of kFilterLanes (`fblocks`, node i's coordinate k at
+// [(i / 16) num_real 16 + 16 k + i % 16]), each node's float distance is compared with a bound
+// that no node nearer than the best so far can exceed (the rounding of coordinates, differences,
+// products and sums; `max_abs` bounds the magnitude of every mirrored coordinate, `weight_sum`
+// is the sum of w), and only the nodes that pass get their exact double distance, as
+// block_distances computes it. Same answer as block_nearest, with half the bytes read per node.
+// The base instruction set, more than kFilterMaxReal coordinates or unbounded magnitudes fall
+// back to block_nearest.
+inline constexpr std::size_t kFilterLanes = 16;
+inline constexpr std::size_t kFilterMaxReal = 64;
+std::size_t block_nearest_filtered(const float* fblocks, const double* blocks, std::size_t n,
+                                   std::size_t num_real, const double* q, const double* w,
+                                   double max_abs, double weight_sum, double* best_distance);
+std::size_t block_nearest_filtered(ScanIsa isa, const float* fblocks, const double* blocks,
+                                   std::size_t n, std::size_t num_real, const double* q,
+                                   const double* w, double max_abs, double weight_sum,
+                                   double* best_distance);
 ScanIsa best_scan_isa();
 bool scan_isa_available(ScanIsa isa);
 const char* scan_isa_name(ScanIsa isa);
@@ -355,12 +373,16 @@ class BlockNearest {
       }
     }
     q_real_.assign(real_.size(), 0.0);
+    weight_sum_ = 0.0;
+    for (double v : w_real_) weight_sum_ += v;
     has_rest_ = !metric_.balls().empty() || !metric_.continuous().empty();
     clear();
   }
   const JointMetric& metric() const { return metric_; }
   void clear() {
     blocks_.clear();
+    fblocks_.clear();
+    max_abs_ = 0.0;
     count_ = 0;
   }
   void insert(const Tree& tree, NodeIndex /*node*/) { sync(tree); }
@@ -371,10 +393,16 @@ class BlockNearest {
     const std::size_t n = tree.size();
     for (std::size_t k = 0; k < real_.size(); ++k) q_real_[k] = q[real_[k]];
     if (!has_rest_ && tree.num_alive() == n) {
-      // The real part is the whole distance and every node counts: the fused scan.
+      // The real part is the whole distance and every node counts: the fused scan, through the
+      // single-precision filter once the tree is large enough for it to pay.
       Neighbor best;
-      const std::size_t i = nearest_detail::block_nearest(
-          blocks_.data(), n, real_.size(), q_real_.data(), w_real_.data(), &best.distance_squared);
+      const std::size_t i =
+          n >= kFilterMinNodes
+              ? nearest_detail::block_nearest_filtered(
+                    fblocks_.data(), blocks_.data(), n, real_.size(), q_real_.data(),
+                    w_real_.data(), max_abs_, weight_sum_, &best.distance_squared)
+              : nearest_detail::block_nearest(blocks_.data(), n, real_.size(), q_real_.data(),
+                                              w_real_.data(), &best.distance_squared);
       if (i < n) best.index = static_cast<NodeIndex>(i);
       return best;
     }
@@ -407,16 +435,27 @@ class BlockNearest {
     const std::size_t n = tree.size();
     if (n < count_) {
       blocks_.clear();
+      fblocks_.clear();
+      max_abs_ = 0.0;
       count_ = 0;
     }
     const std::size_t nr = real_.size();
     constexpr std::size_t kL = nearest_detail::kBlockLanes;
+    constexpr std::size_t kF = nearest_detail::kFilterLanes;
     for (; count_ < n; ++count_) {
       const std::size_t lane = count_ % kL;
       if (lane == 0) blocks_.resize(blocks_.size() + nr * kL, 0.0);
+      if (count_ % kF == 0) fblocks_.resize(fblocks_.size() + nr * kF, 0.0f);
       double* block = blocks_.data() + (count_ / kL) * nr * kL;
+      float* fblock = fblocks_.data() + (count_ / kF) * nr * kF;
       const ConfigView c = tree.config(static_cast<NodeIndex>(count_));
-      for (std::size_t k = 0; k < nr; ++k) block[k * kL + lane] = c[real_[k]];
+      for (std::size_t k = 0; k < nr; ++k) {
+        const double v = c[real_[k]];
+        block[k * kL + lane] = v;
+        fblock[k * kF + count_ % kF] = static_cast<float>(v);
+        // NaN makes the bound NaN, and the filter then steps aside (block_nearest_filtered).
+        max_abs_ = std::isnan(v) ? v : std::max(max_abs_, std::abs(v));
+      }
     }
   }
 
@@ -425,7 +464,12 @@ class BlockNearest {
   std::vector<double> w_real_;
   bool has_rest_ = false;  // ball or continuous terms
   mutable std::vector<double> blocks_;
-  mutable std::size_t count_ = 0;  // nodes mirrored
+  mutable std::vector<float> fblocks_;  // the same coordinates in float, blocks of 16
+  mutable double max_abs_ = 0.0;        // largest magnitude mirrored (NaN once a NaN is)
+  double weight_sum_ = 0.0;             // of w_real_
+  mutable std::size_t count_ = 0;       // nodes mirrored
+  // Trees from this size on are scanned through the single-precision filter.
+  static constexpr std::size_t kFilterMinNodes = 1024;
   mutable std::vector<double> q_real_, dist_;
 };
 
