@@ -85,6 +85,10 @@ tasks:
 # books all move a few centimetres between tasks, and at h2 4 their term outweighed the
 # configuration distances, so that a task into one half of a compartment took examples that
 # went into the other (over seeds 1-5, AGP / RRT-Connect total time 0.82 -> 0.63, docs/agp.md).
+# Six examples instead of three: a tree that gives up one example's attractors has more left to
+# try before it is plain RRT-Connect, which pays on this shelf's long tasks (docs/agp.md: lower
+# expected checks on each of seeds 1-3; not on thesis_d).
 agp:
   max_distance: 8
   h2: 1
+  max_examples: 6
