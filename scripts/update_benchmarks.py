@@ -228,8 +228,10 @@ SENSITIVITY_SCENARIO = os.environ.get("AGP_SENSITIVITY_SCENARIO", "thesis_a")
 
 
 def agp_run(scene, key, value, tag):
-    """One `agp bench --planners agp --agp KEY=VALUE` run: its summary and its command."""
-    d, c = bench_dirs([scene], "agp", extra=["--agp", f"{key}={value}"], tag=tag)
+    """One `agp bench --planners agp --agp KEY=VALUE` run (key None: no --agp): its summary and
+    its command."""
+    extra = ["--agp", f"{key}={value}"] if key is not None else []
+    d, c = bench_dirs([scene], "agp", extra=extra, tag=tag)
     with open(os.path.join(d[0], "summary.json")) as f:
         return json.load(f)["planners"][0], c
 
@@ -289,8 +291,8 @@ def threshold_block():
 # (guided_planning.hpp, docs/agp.md): the thesis literal (skip_blocked=0: one example, uniform
 # once blocked) against the defaults and one change from them per row, on every thesis scene.
 BLOCKED = [("skip_blocked", "0"), ("max_examples", "1"), ("blocked_uniform_iterations", "0"),
-           ("blocked_uniform_iterations", "128"), ("max_examples", "6"),
-           ("max_examples", "3")]  # the last row: the defaults (32 iterations, 3 examples)
+           ("blocked_uniform_iterations", "128"), ("max_examples", "3"), ("max_examples", "6"),
+           (None, None)]  # the last row: the scene files' settings, nothing overridden
 
 
 def blocked_block():
@@ -303,17 +305,18 @@ def blocked_block():
     for key, v in BLOCKED:
         cells = []
         for s in THESIS:
-            p, c = agp_run(s, key, v, f"blk_{key}_{v}")
+            p, c = agp_run(s, key, v, f"blk_{key}_{v}" if key is not None else "blk_scene")
             cmds += c
             cells.append(f"{p['total_time_s'] / rrt[s]:.2f} ({p['p99_ms']:.1f} ms, "
                          f"{p['mean_collision_checks']:.0f})")
-        label = "defaults" if (key, v) == BLOCKED[-1] else f"{key}={v}"
+        label = "scene files' settings" if key is None else f"{key}={v}"
         rows.append(f"| {label} | " + " | ".join(cells) + " |")
     rows.append("| RRT-Connect total s | " + " | ".join(f"{rrt[s]:.4g}" for s in THESIS) + " |")
     note = (f"\n{TASKS} tasks, seed 1, 5 s limit. Each cell: AGP total time / RRT-Connect total "
             "time (RRT-Connect run just before, alone), then AGP's p99 per task and mean "
-            "collision checks per task. The scene files' own settings apply (thesis_b, c, d: "
-            "their max_distance).\n\n")
+            "collision checks per task. The scene files' own settings apply besides the row's "
+            "(thesis_b, c, d: their max_distance; thesis_c: 6 examples); the library defaults are "
+            "32 blocked uniform iterations and 3 examples.\n\n")
     return (stamp(cmds[:1] + ["... one per scene, then per scene and row:", cmds[len(THESIS)],
                               "..."]) + note + "\n".join(rows) + "\n")
 
