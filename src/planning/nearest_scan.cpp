@@ -6,6 +6,11 @@
 // JointMetric::distance_squared, d = q - x, s = s + (w * d) * d, without contraction into FMA
 // (-ffp-contract=off on this file, CMakeLists.txt), so the distances, hence the nearest node,
 // the tree and the path, are bit-identical to the scalar scan on any x86-64 CPU.
+//
+// block_nearest fuses the selection into the scan (AVX-512F and AVX intrinsics; the SSE2
+// baseline scans a block and selects from it), and block_nearest_filtered puts a
+// single-precision filter with a proven rounding bound in front of it, recomputing the exact
+// double distance of the nodes that pass: the same answer, bit for bit, as the scan.
 
 #include <algorithm>
 #include <cmath>

@@ -352,7 +352,10 @@ const char* scan_isa_name(ScanIsa isa);
 // added, through JointMetric itself, only for nodes whose real part beats the best so far. Same
 // answer as LinearNearest<JointMetric>, bit for bit (same operations in the same order, same
 // tie rule: the lowest index). The mirror follows the arena: insert() or nearest() appends the
-// nodes added since (trees only grow). A tree that is reset must be followed by clear(), as
+// nodes added since (trees only grow). With no wrapped or quaternion terms and no dead node the
+// nearest is selected inside the vector scan (block_nearest), from kFilterMinNodes on behind a
+// single-precision filter over a float copy of the mirror (block_nearest_filtered); both give
+// the same answer as the scan. A tree that is reset must be followed by clear(), as
 // for KdTreeNearest (PlannerWorkspace::reset does both); a tree found smaller than the mirror
 // is re-read, but one reset to as many nodes or more cannot be told from a grown one.
 class BlockNearest {
