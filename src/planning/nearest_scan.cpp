@@ -329,10 +329,19 @@ void block_distances(const double* blocks, std::size_t num_blocks, std::size_t n
   fn(blocks, num_blocks, num_real, q, w, out);
 }
 
-void block_distances(ScanIsa isa, const double* blocks, std::size_t num_blocks,
-                     std::size_t num_real, const double* q, const double* w, double* out) {
+namespace {
+
+// The entry points that take an instruction set (the tests') refuse one the CPU lacks.
+void demand_isa(ScanIsa isa) {
   AGP_DEMAND(scan_isa_available(isa),
              "nearest scan: this CPU has no " << (isa == ScanIsa::kAvx512 ? "AVX-512F" : "AVX"));
+}
+
+}  // namespace
+
+void block_distances(ScanIsa isa, const double* blocks, std::size_t num_blocks,
+                     std::size_t num_real, const double* q, const double* w, double* out) {
+  demand_isa(isa);
   scan_for(isa)(blocks, num_blocks, num_real, q, w, out);
 }
 
@@ -344,17 +353,15 @@ std::size_t block_nearest(const double* blocks, std::size_t n, std::size_t num_r
 
 std::size_t block_nearest(ScanIsa isa, const double* blocks, std::size_t n, std::size_t num_real,
                           const double* q, const double* w, double* best_distance) {
-  AGP_DEMAND(scan_isa_available(isa),
-             "nearest scan: this CPU has no " << (isa == ScanIsa::kAvx512 ? "AVX-512F" : "AVX"));
+  demand_isa(isa);
   return nearest_for(isa)(blocks, n, num_real, q, w, best_distance);
 }
 
-std::size_t block_nearest_filtered(ScanIsa isa, const float* fblocks, const double* blocks,
-                                   std::size_t n, std::size_t num_real, const double* q,
-                                   const double* w, double max_abs, double weight_sum,
-                                   double* best_distance) {
-  AGP_DEMAND(scan_isa_available(isa),
-             "nearest scan: this CPU has no " << (isa == ScanIsa::kAvx512 ? "AVX-512F" : "AVX"));
+namespace {
+
+std::size_t filtered(ScanIsa isa, const float* fblocks, const double* blocks, std::size_t n,
+                     std::size_t num_real, const double* q, const double* w, double max_abs,
+                     double weight_sum, double* best_distance) {
   constexpr double kU = 0x1p-24;  // unit roundoff of float
   float qf[kFilterMaxReal], wf[kFilterMaxReal];
   bool bounded = max_abs < 1e30 && weight_sum < 1e30;  // false for NaN too
@@ -397,11 +404,21 @@ std::size_t block_nearest_filtered(ScanIsa isa, const float* fblocks, const doub
 #endif
 }
 
+}  // namespace
+
+std::size_t block_nearest_filtered(ScanIsa isa, const float* fblocks, const double* blocks,
+                                   std::size_t n, std::size_t num_real, const double* q,
+                                   const double* w, double max_abs, double weight_sum,
+                                   double* best_distance) {
+  demand_isa(isa);
+  return filtered(isa, fblocks, blocks, n, num_real, q, w, max_abs, weight_sum, best_distance);
+}
+
 std::size_t block_nearest_filtered(const float* fblocks, const double* blocks, std::size_t n,
                                    std::size_t num_real, const double* q, const double* w,
                                    double max_abs, double weight_sum, double* best_distance) {
-  return block_nearest_filtered(best_scan_isa(), fblocks, blocks, n, num_real, q, w, max_abs,
-                                weight_sum, best_distance);
+  static const ScanIsa isa = best_scan_isa();
+  return filtered(isa, fblocks, blocks, n, num_real, q, w, max_abs, weight_sum, best_distance);
 }
 
 const char* scan_isa_name(ScanIsa isa) {

@@ -448,13 +448,14 @@ class BlockNearest {
     for (; count_ < n; ++count_) {
       const std::size_t lane = count_ % kL;
       if (lane == 0) blocks_.resize(blocks_.size() + nr * kL, 0.0);
-      if (count_ % kF == 0) fblocks_.resize(fblocks_.size() + nr * kF, 0.0f);
       double* block = blocks_.data() + (count_ / kL) * nr * kL;
-      float* fblock = fblocks_.data() + (count_ / kF) * nr * kF;
       const ConfigView c = tree.config(static_cast<NodeIndex>(count_));
+      for (std::size_t k = 0; k < nr; ++k) block[k * kL + lane] = c[real_[k]];
+      if (has_rest_) continue;  // the filter serves the real-only metric alone
+      if (count_ % kF == 0) fblocks_.resize(fblocks_.size() + nr * kF, 0.0f);
+      float* fblock = fblocks_.data() + (count_ / kF) * nr * kF;
       for (std::size_t k = 0; k < nr; ++k) {
         const double v = c[real_[k]];
-        block[k * kL + lane] = v;
         fblock[k * kF + count_ % kF] = static_cast<float>(v);
         // NaN makes the bound NaN, and the filter then steps aside (block_nearest_filtered).
         max_abs_ = std::isnan(v) ? v : std::max(max_abs_, std::abs(v));
