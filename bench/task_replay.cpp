@@ -24,6 +24,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <exception>
@@ -108,6 +109,8 @@ int run(const std::string& file, std::uint64_t seed, int task, int tasks_given, 
   const int n = all ? (tasks_given > 0 ? tasks_given : sc.task_count) : task + 1;
   AGP_DEMAND(n >= 1, "no task to replay (--tasks " << tasks_given << ")");
   AGP_DEMAND(replays >= 1, "--replays must be >= 1, got " << replays);
+  AGP_DEMAND(std::isfinite(time_limit_s) && time_limit_s > 0.0,
+             "--time-limit must be finite and > 0, got " << time_limit_s);
   std::vector<Task> tasks;
   {
     TaskGenerator generator(sc);
@@ -230,12 +233,16 @@ int main(int argc, char** argv) {
   std::vector<std::string> agp_settings;
   app.add_option("--scenario", scenario, "scenario file")->required();
   app.add_option("--seed", seed, "task sequence seed (agp bench --seed)");
-  app.add_option("--task", task, "the task to replay (0-based); omitted: every task");
+  CLI::Option* task_opt =
+      app.add_option("--task", task, "the task to replay (0-based); omitted: every task")
+          ->check(CLI::Range(0, 10000000));
   app.add_option("--tasks", tasks,
                  "without --task: tasks of the sequence (default: the "
-                 "scenario's count)");
-  app.add_option("--replays", replays, "planner seeds per planner");
-  app.add_option("--time-limit", time_limit_s, "seconds per query");
+                 "scenario's count)")
+      ->check(CLI::Range(1, 10000000))
+      ->excludes(task_opt);
+  app.add_option("--replays", replays, "planner seeds per planner")->check(CLI::Range(1, 100000));
+  app.add_option("--time-limit", time_limit_s, "seconds per query")->check(CLI::Range(1e-6, 1e6));
   app.add_option("--agp", agp_settings, "AGP setting KEY=VALUE (as agp bench --agp)");
   CLI11_PARSE(app, argc, argv);
   try {
