@@ -373,8 +373,10 @@ def seeds_block():
     cmds, rows = [], []
     head = ["| scene | " + " | ".join(f"seed {k}" for k in SEEDS) + " | all seeds |",
             "|---|" + "---:|" * (len(SEEDS) + 1)]
+    hard = []  # RRT-Connect's own work per task: how hard each sequence is (issue 3)
     for s in THESIS:
         cells, tot = [], {"agp": 0.0, "rrt": 0.0, "agp_c": 0.0, "rrt_c": 0.0, "ok": 0, "n": 0}
+        hard_cells = []
         for k in SEEDS:
             d, c = bench_dirs([s], "rrtconnect,agp", tag=f"seed{k}", seed=k)
             cmds += c
@@ -384,6 +386,8 @@ def seeds_block():
             cells.append(f"{a['total_time_s'] / r['total_time_s']:.2f} "
                          f"({a['mean_collision_checks'] / r['mean_collision_checks']:.2f}; "
                          f"{a['solved']}/{r['solved']}; {a['p99_ms']:.1f} ms)")
+            hard_cells.append(f"{r['mean_collision_checks']:.0f} ({r['mean_nodes']:.0f}; "
+                              f"{1e3 * r['total_time_s'] / r['tasks']:.2f} ms)")
             tot["agp"] += a["total_time_s"]
             tot["rrt"] += r["total_time_s"]
             tot["agp_c"] += a["mean_collision_checks"]
@@ -393,11 +397,18 @@ def seeds_block():
         cells.append(f"{tot['agp'] / tot['rrt']:.2f} ({tot['agp_c'] / tot['rrt_c']:.2f}; "
                      f"{100 * tot['ok'] / tot['n']:.1f} %)")
         rows.append(f"| {s} | " + " | ".join(cells) + " |")
+        hard.append(f"| {s} | " + " | ".join(hard_cells) + f" | {tot['rrt_c'] / len(SEEDS):.0f} |")
     note = (f"\n{TASKS} tasks per sequence, 5 s limit, AGP and RRT-Connect in the same run. Each "
             "cell: AGP total time / RRT-Connect total time (AGP checks per task / RRT-Connect's; "
             "tasks solved by AGP / by RRT-Connect; AGP's p99 per task). Last column: the sums "
             "over the seeds (time, checks) and AGP's success rate.\n\n")
-    return stamp(cmds[:1] + ["... one per scene and seed"]) + note + "\n".join(head + rows) + "\n"
+    hard_note = ("\n\nThe same runs, plain RRT-Connect's work per task (how hard each sequence "
+                 "is; the planning block gives seed 1): mean collision checks per task (mean tree "
+                 "nodes per task; mean time per task). Last column: the mean of the seeds' "
+                 "checks per task.\n\n")
+    hard_head = [head[0].replace("all seeds", "mean"), head[1]]
+    return (stamp(cmds[:1] + ["... one per scene and seed"]) + note + "\n".join(head + rows) +
+            hard_note + "\n".join(hard_head + hard) + "\n")
 
 
 REPLAY_SCENES = ["thesis_c", "thesis_d"]
