@@ -19,6 +19,9 @@
 //
 //   build/bin/task_replay --scenario scenarios/thesis_c.yaml --seed 2 --task 51 --replays 30
 //   build/bin/task_replay --scenario scenarios/thesis_c.yaml --seed 1 --replays 10
+// With --csv FILE (every task), one row per task: each planner's mean over the replays and AGP's
+// example for replay 0 (whether it had one, how far, how many), to find the tasks where an
+// example costs more than it saves.
 
 #include <CLI/CLI.hpp>
 
@@ -28,6 +31,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <exception>
+#include <fstream>
 #include <string>
 #include <vector>
 
@@ -103,7 +107,8 @@ struct Totals {
 };
 
 int run(const std::string& file, std::uint64_t seed, int task, int tasks_given, int replays,
-        double time_limit_s, const std::vector<std::string>& agp_settings) {
+        double time_limit_s, const std::vector<std::string>& agp_settings,
+        const std::string& csv_path) {
   const Scenario sc = load_scenario(file);
   const bool all = task < 0;
   const int n = all ? (tasks_given > 0 ? tasks_given : sc.task_count) : task + 1;
@@ -134,6 +139,15 @@ int run(const std::string& file, std::uint64_t seed, int task, int tasks_given, 
   TaskDatabase db(":memory:", checker.space(), model_signature(sc.model, sc.group), db_options);
   AgpPlanner planner(sc.model, sc.group, db, settings);
   const std::uint64_t min_search = settings.conciseness.min_search_iterations;
+  std::ofstream csv;
+  if (!csv_path.empty()) {
+    AGP_DEMAND(all, "--csv needs every task (no --task)");
+    csv.open(csv_path);
+    AGP_DEMAND(csv.good(), "cannot write '" << csv_path << "'");
+    csv << "task,rrt_mean_checks,agp_mean_checks,rrt_mean_time_s,agp_mean_time_s,"
+           "rrt_mean_iterations,agp_mean_iterations,rrt_solved,agp_solved,used_example,"
+           "example_distance,examples\n";
+  }
 
   Totals rrt_totals, agp_totals;
   std::vector<Replay> rrt, agp;
@@ -184,6 +198,23 @@ int run(const std::string& file, std::uint64_t seed, int task, int tasks_given, 
       const double spent = seconds_since(t0) - res.extract_time_s - res.insert_time_s;
       agp[0] = {res.solved(), res.plan.stats.iterations, res.plan.stats.search_collision_checks,
                 res.plan.stats.collision_checks, spent};
+      if (csv.is_open()) {
+        const auto mean = [](const std::vector<Replay>& rs, auto value) {
+          double sum = 0.0;
+          for (const Replay& r : rs) sum += value(r);
+          return sum / static_cast<double>(rs.size());
+        };
+        const auto checks = [](const Replay& r) { return static_cast<double>(r.checks); };
+        const auto time = [](const Replay& r) { return r.time_s; };
+        const auto iterations = [](const Replay& r) { return static_cast<double>(r.iterations); };
+        const auto solved = [](const Replay& r) { return r.solved ? 1.0 : 0.0; };
+        csv << i << ',' << mean(rrt, checks) << ',' << mean(agp, checks) << ',' << mean(rrt, time)
+            << ',' << mean(agp, time) << ',' << mean(rrt, iterations) << ','
+            << mean(agp, iterations) << ',' << mean(rrt, solved) << ',' << mean(agp, solved) << ','
+            << (res.example.found() ? 1 : 0) << ','
+            << (res.example.found() ? res.example.distance.total : 0.0) << ',' << res.examples
+            << '\n';
+      }
     }
     planner.settings().conciseness.min_search_iterations = min_search;
     rrt_totals.add(rrt);
@@ -231,6 +262,7 @@ int main(int argc, char** argv) {
   int task = -1, tasks = 0, replays = 30;
   double time_limit_s = 5.0;
   std::vector<std::string> agp_settings;
+  std::string csv;
   app.add_option("--scenario", scenario, "scenario file")->required();
   app.add_option("--seed", seed, "task sequence seed (agp bench --seed)");
   CLI::Option* task_opt =
@@ -244,9 +276,11 @@ int main(int argc, char** argv) {
   app.add_option("--replays", replays, "planner seeds per planner")->check(CLI::Range(1, 100000));
   app.add_option("--time-limit", time_limit_s, "seconds per query")->check(CLI::Range(1e-6, 1e6));
   app.add_option("--agp", agp_settings, "AGP setting KEY=VALUE (as agp bench --agp)");
+  app.add_option("--csv", csv, "without --task: one row per task (means over the replays)")
+      ->excludes(task_opt);
   CLI11_PARSE(app, argc, argv);
   try {
-    return run(scenario, seed, task, tasks, replays, time_limit_s, agp_settings);
+    return run(scenario, seed, task, tasks, replays, time_limit_s, agp_settings, csv);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "task_replay: %s\n", e.what());
     return 1;
