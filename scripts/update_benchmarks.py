@@ -292,6 +292,7 @@ def threshold_block():
 # once blocked) against the defaults and one change from them per row, on every thesis scene.
 BLOCKED = [("skip_blocked", "0"), ("max_examples", "1"), ("blocked_uniform_iterations", "0"),
            ("blocked_uniform_iterations", "128"), ("max_examples", "3"), ("max_examples", "6"),
+           ("recycle_iterations", "0"), ("recycle_iterations", "512"),
            (None, None)]  # the last row: the scene files' settings, nothing overridden
 
 
@@ -316,7 +317,8 @@ def blocked_block():
             "time (RRT-Connect run just before, alone), then AGP's p99 per task and mean "
             "collision checks per task. The scene files' own settings apply besides the row's "
             "(thesis_b, c, d: their max_distance; thesis_c: 6 examples); the library defaults are "
-            "32 blocked uniform iterations and 3 examples.\n\n")
+            "32 blocked uniform iterations, 3 examples and examples taken again after 128 "
+            "uniform iterations (recycle_iterations, doubling; 0: never).\n\n")
     return (stamp(cmds[:1] + ["... one per scene, then per scene and row:", cmds[len(THESIS)],
                               "..."]) + note + "\n".join(rows) + "\n")
 

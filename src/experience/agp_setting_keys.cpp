@@ -91,6 +91,13 @@ const AgpSettingKey kAgpSettingKeys[] = {
      [](AgpSettings& s, TaskDatabaseOptions&, double v) {
        s.planning.blocked_uniform_iterations = static_cast<std::uint64_t>(v);
      }},
+    {"recycle_iterations",
+     "skip_blocked: uniform iterations of a tree that gave every example up before it takes "
+     "them again (doubling; 0: never)",
+     KeyKind::kWhole, 1e15,
+     [](AgpSettings& s, TaskDatabaseOptions&, double v) {
+       s.planning.recycle_iterations = static_cast<std::uint64_t>(v);
+     }},
 };
 
 }  // namespace

@@ -318,6 +318,7 @@ TEST(GuidedPlanning, ATreeMovesOnToTheNextExample) {
     }
     BoxChecker oracle(7, w.boxes, 0.001);
     EXPECT_TRUE(is_path_valid(w.space, oracle, both.path, 0.001));
+    s.recycle_iterations = 0;  // the first example alone, once: then plain RRT-Connect
     const PlannerResult first = guided_plan(w.space, w.checker, w.start, w.goal, examples[0], s);
     ASSERT_TRUE(first.solved()) << "seed " << seed;
     EXPECT_EQ(first.stats.examples_switched, 0u);
@@ -325,6 +326,48 @@ TEST(GuidedPlanning, ATreeMovesOnToTheNextExample) {
     one.push_back(first.stats.iterations);
   }
   expect_fewer_iterations(two, one);
+}
+
+// The example leads through the gap, but a shield in front of each root blocks the straight way
+// from the root to its tree's first attractor, so both trees give every target up before they
+// have grown round their shields. With recycle_iterations a tree that gave every example up
+// takes it again after a uniform phase (doubling), and by then it has grown round its shield;
+// without, both trees end as plain RRT-Connect through the narrow passage.
+TEST(GuidedPlanning, AnExhaustedTreeTakesTheExamplesAgain) {
+  World w;
+  const auto [entrance, exit] = gap_waypoints();
+  const auto shield = [](double x0, double x1, double lo, double hi) {
+    return test::Box{{x0, lo, lo, lo}, {x1, hi, hi, hi}};
+  };
+  w.boxes.push_back(shield(0.2, 0.3, 0.25, 0.45));  // between the start and the entrance
+  w.boxes.push_back(shield(0.7, 0.8, 0.32, 0.48));  // between the goal and the exit
+  w.checker = BoxChecker(7, w.boxes, 0.01);
+  ASSERT_FALSE(w.checker.is_motion_valid(w.start, entrance));
+  ASSERT_FALSE(w.checker.is_motion_valid(w.goal, exit));
+  ASSERT_TRUE(w.checker.is_motion_valid(entrance, exit));
+  Path attractors(7);
+  attractors.push_back(entrance);
+  attractors.push_back(exit);
+  std::vector<std::uint64_t> recycling, once;
+  std::uint64_t recycles = 0;
+  for (std::uint64_t seed = 1; seed <= 9; ++seed) {
+    GuidedPlanningSettings s = settings_for(seed, 100000);
+    s.blocked_uniform_iterations = 4;
+    s.recycle_iterations = 16;
+    const PlannerResult again = guided_plan(w.space, w.checker, w.start, w.goal, attractors, s);
+    ASSERT_TRUE(again.solved()) << "seed " << seed;
+    BoxChecker oracle(7, w.boxes, 0.001);
+    EXPECT_TRUE(is_path_valid(w.space, oracle, again.path, 0.001));
+    s.recycle_iterations = 0;
+    const PlannerResult single = guided_plan(w.space, w.checker, w.start, w.goal, attractors, s);
+    ASSERT_TRUE(single.solved()) << "seed " << seed;
+    EXPECT_EQ(single.stats.examples_recycled, 0u);
+    recycles += again.stats.examples_recycled;
+    recycling.push_back(again.stats.iterations);
+    once.push_back(single.stats.iterations);
+  }
+  EXPECT_GE(recycles, 9u);  // most queries outlive both trees' first pass
+  expect_fewer_iterations(recycling, once);
 }
 
 TEST(GuidedPlanning, InvalidInputsAnswerAtOnce) {

@@ -29,11 +29,17 @@
 //    takes the next attractor with radius 0 (lines 23-24), as line 22 would have had the tree
 //    reached it. Past the last target (the other root, or the last attractor with kUniform)
 //    the tree takes the next example's attractors, when guided_plan was given several
-//    examples (closest first; AGP passes up to AgpSettings::max_examples), else it stays
-//    uniform. Without skip_blocked (the thesis literal: one example) a tree whose first
-//    attractor is blocked, e.g. by an obstacle that moved since the example, keeps sampling
-//    uniformly for the rest of the query and the example's later attractors are never used.
-//    On the thesis scenes most of the long queries were such (docs/agp.md gives the
+//    examples (closest first; AGP passes up to AgpSettings::max_examples), else it samples
+//    uniformly for `recycle_iterations` iterations and takes the first example again, with
+//    a uniform phase twice as long before each later round (recycling; 0: it stays uniform).
+//    A tree gives an attractor up when it cannot reach it from where it stands; after a
+//    uniform phase it stands elsewhere, and the attractors may lead it then. On the thesis
+//    scenes the longest queries were of this kind: both trees had given every example up
+//    while the goal tree was still stuck by its root in a pocket, and the rest was plain
+//    RRT-Connect (docs/agp.md measures 128). Without skip_blocked (the thesis literal: one example)
+//    a tree whose first attractor is blocked, e.g. by an obstacle that moved since the example,
+//    keeps sampling uniformly for the rest of the query and the example's later attractors are
+//    never used. On the thesis scenes most of the long queries were such (docs/agp.md gives the
 //    measurements behind 32 iterations and 3 examples).
 //  * Line 21, "closest node to a1 in T1", is kept incrementally: trees only grow, so only new
 //    nodes can come closer; it is recomputed by one nearest-neighbour query when the attractor
@@ -90,6 +96,9 @@ struct GuidedPlanningSettings {
   bool connect_when_uniform = true;  // uniform-phase iterations are RRT-Connect's (see above)
   bool skip_blocked = true;          // give a blocked attractor up (see above)
   std::uint64_t blocked_uniform_iterations = 32;  // its uniform iterations before it is given up
+  // skip_blocked: a tree that gave every example up samples uniformly for this many iterations,
+  // then takes the examples again; each later uniform phase twice as long (0: never again).
+  std::uint64_t recycle_iterations = 128;
 
   std::string problem() const {
     std::ostringstream os;
@@ -126,6 +135,9 @@ struct TreeGuide {
   double radius = 0.0;             // radius1 of Algorithm 2 for this tree
   std::uint64_t uniform_left = 0;  // skip_blocked: uniform iterations before a1 is given up
   std::size_t example = 0;         // index of the example whose attractors these are
+  std::uint64_t cycles = 0;        // times it took the examples again (recycle_iterations)
+  std::uint64_t exhausted_left = 0;  // uniform iterations before it takes them again
+  bool exhausted = false;            // every target of every example given up
   double best_sq = std::numeric_limits<double>::infinity();  // line 21, squared
 
   bool active() const { return current < targets.size(); }
@@ -275,7 +287,21 @@ PlannerResult guided_plan(const S& space, C& checker, ConfigView start, ConfigVi
       const bool last = g.current + 1 >= g.targets.size();
       const std::size_t e = next_example(g.example);
       if (last && e >= examples.size()) {
-        // Nothing left to give it up for: this tree stays uniform.
+        // Nothing left to give it up for: this tree stays uniform, or with recycle_iterations
+        // takes the examples again after a uniform phase twice as long as the last.
+        if (settings.recycle_iterations > 0) {
+          if (!g.exhausted) {
+            g.exhausted = true;
+            g.exhausted_left = settings.recycle_iterations << std::min<std::uint64_t>(g.cycles, 20);
+          } else if (g.exhausted_left > 0) {
+            --g.exhausted_left;
+          } else {
+            g.exhausted = false;
+            ++g.cycles;
+            ++stats.examples_recycled;
+            load_example(t1, next_example(static_cast<std::size_t>(-1)));
+          }
+        }
       } else if (g.uniform_left > 0) {
         --g.uniform_left;
       } else if (!last) {

@@ -29,6 +29,7 @@ struct PlannerStats {
   std::uint64_t attractor_switches = 0;   // times a tree moved on to its next attractor (line 23)
   std::uint64_t attractor_skips = 0;      // blocked attractors given up (skip_blocked)
   std::uint64_t examples_switched = 0;    // trees that moved on to the next example
+  std::uint64_t examples_recycled = 0;    // trees that took the examples again (recycling)
   std::uint64_t radius_increases = 0;     // INCREASE(radius) calls (line 16)
   std::uint64_t interpolation_tests = 0;  // INTERPOLATIONVALID calls (line 11)
   double time_s = 0.0;                    // whole query
