@@ -292,7 +292,9 @@ PlannerResult guided_plan(const S& space, C& checker, ConfigView start, ConfigVi
         if (settings.recycle_iterations > 0) {
           if (!g.exhausted) {
             g.exhausted = true;
-            g.exhausted_left = settings.recycle_iterations << std::min<std::uint64_t>(g.cycles, 20);
+            const std::uint64_t k = std::min<std::uint64_t>(g.cycles, 20);  // doubling, saturated
+            const std::uint64_t r = settings.recycle_iterations;
+            g.exhausted_left = r > (std::numeric_limits<std::uint64_t>::max() >> k) ? r : (r << k);
           } else if (g.exhausted_left > 0) {
             --g.exhausted_left;
           } else {
