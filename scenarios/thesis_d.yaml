@@ -84,6 +84,9 @@ tasks:
 # Guided tasks are stored from a quarter of the threshold on (default half), chosen on the
 # former geometry (docs/agp.md) and measured again on this one: expected AGP / RRT-Connect
 # checks over seeds 1-5 (task_replay --replays 10) 0.63 at a quarter, 0.65 at half.
+# Six examples per query (default 3): with examples taken again (recycle_iterations), expected
+# checks over seeds 1-5 0.53 -> 0.48 and on seeds 6-8, not used to choose, 0.67 -> 0.57.
 agp:
   max_distance: 16
   guided_insert_fraction: 0.25
+  max_examples: 6

@@ -146,7 +146,8 @@ TEST(ShippedScenarios, AgpSettingsApply) {
     EXPECT_EQ(settings.conciseness.guided_insert_fraction,
               name == "thesis_d" ? 0.25 : ConcisenessSettings{}.guided_insert_fraction)
         << name;
-    EXPECT_EQ(settings.max_examples, name == "thesis_c" ? 6u : AgpSettings{}.max_examples)
+    EXPECT_EQ(settings.max_examples,
+              name == "thesis_c" || name == "thesis_d" ? 6u : AgpSettings{}.max_examples)
         << name;
   }
   AgpSettings settings;
