@@ -144,6 +144,7 @@ int run(const std::string& file, std::uint64_t seed, int task, int tasks_given, 
     AGP_DEMAND(all, "--csv needs every task (no --task)");
     csv.open(csv_path);
     AGP_DEMAND(csv.good(), "cannot write '" << csv_path << "'");
+    csv.precision(12);  // means of checks run to millions: the default 6 digits round them
     csv << "task,rrt_mean_checks,agp_mean_checks,rrt_mean_time_s,agp_mean_time_s,"
            "rrt_mean_iterations,agp_mean_iterations,rrt_solved,agp_solved,used_example,"
            "example_distance,examples\n";
@@ -221,6 +222,10 @@ int run(const std::string& file, std::uint64_t seed, int task, int tasks_given, 
     agp_totals.add(agp);
   }
 
+  if (csv.is_open()) {
+    csv.close();  // a full disk shows here, not at the rows' writes
+    AGP_DEMAND(!csv.fail(), "writing '" << csv_path << "' failed");
+  }
   if (!all) {
     std::printf(
         "%s, seed %llu, task %d: %d replays, planner seeds from the benchmark's own; AGP "

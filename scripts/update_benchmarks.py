@@ -316,9 +316,9 @@ def blocked_block():
     note = (f"\n{TASKS} tasks, seed 1, 5 s limit. Each cell: AGP total time / RRT-Connect total "
             "time (RRT-Connect run just before, alone), then AGP's p99 per task and mean "
             "collision checks per task. The scene files' own settings apply besides the row's "
-            "(thesis_b, c, d: their max_distance; thesis_c and d: 6 examples); the library defaults are "
-            "32 blocked uniform iterations, 3 examples and examples taken again after 128 "
-            "uniform iterations (recycle_iterations, doubling; 0: never).\n\n")
+            "(thesis_b, c, d: their max_distance; thesis_c and d: 6 examples); the library "
+            "defaults are 32 blocked uniform iterations, 3 examples and examples taken again "
+            "after 128 uniform iterations (recycle_iterations, doubling; 0: never).\n\n")
     return (stamp(cmds[:1] + ["... one per scene, then per scene and row:", cmds[len(THESIS)],
                               "..."]) + note + "\n".join(rows) + "\n")
 
