@@ -14,7 +14,10 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <map>
+#include <memory>
 #include <numbers>
+#include <utility>
 #include <vector>
 
 #include "agp/core/random.hpp"
@@ -89,13 +92,29 @@ void grow(const Layout& l, std::size_t n, Rng& rng, Tree& tree) {
   }
 }
 
+// A grown tree and the random stream after it, per layout and size: growing is quadratic
+// (a linear scan per node), and Google Benchmark calls a benchmark several times.
+struct Grown {
+  Tree tree;
+  Rng rng{1};
+};
+const Grown& grown(const Layout& l, int layout, std::size_t n) {
+  static std::map<std::pair<int, std::size_t>, std::unique_ptr<Grown>> cache;
+  auto& g = cache[{layout, n}];
+  if (!g) {
+    g = std::make_unique<Grown>();
+    grow(l, n, g->rng, g->tree);
+  }
+  return *g;
+}
+
 template <class NN>
 void query_bench(benchmark::State& state, NN nn, int layout, bool node_queries) {
   const Layout l = make_layout(layout);
   const auto n = static_cast<std::size_t>(state.range(0));
-  Rng rng(1);
-  Tree tree;
-  grow(l, n, rng, tree);
+  const Grown& g = grown(l, layout, n);
+  Rng rng = g.rng;
+  const Tree& tree = g.tree;
   for (NodeIndex i = 0; i < tree.size(); ++i) nn.insert(tree, i);
   // 256 queries, cycled.
   std::vector<std::vector<double>> queries(256,
@@ -124,9 +143,7 @@ void query_bench(benchmark::State& state, NN nn, int layout, bool node_queries) 
 void BM_KdTreeInsert(benchmark::State& state, int layout) {
   const Layout l = make_layout(layout);
   const auto n = static_cast<std::size_t>(state.range(0));
-  Rng rng(1);
-  Tree tree;
-  grow(l, n, rng, tree);
+  const Tree& tree = grown(l, layout, n).tree;
   agp::KdTreeNearest<JointMetric> kd(l.metric);
   for (auto _ : state) {
     kd.clear();
@@ -137,7 +154,9 @@ void BM_KdTreeInsert(benchmark::State& state, int layout) {
 }
 
 void sizes(benchmark::internal::Benchmark* b) {
-  for (int n : {10, 30, 100, 300, 1000, 3000, 10000}) b->Arg(n);
+  // The thesis scenes' trees (both trees of a query, agp bench seeds 1-5): medians 7-280
+  // nodes, p99 mostly below 5000 (35 000 on thesis_c seed 4), the longest 81 000.
+  for (int n : {10, 30, 100, 300, 1000, 3000, 10000, 30000}) b->Arg(n);
 }
 
 #define AGP_NN_BENCH(name, layout, nodes, expr) \

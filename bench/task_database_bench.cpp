@@ -3,6 +3,13 @@
 //
 //   BM_Pick/<robot>/<dataset>/<tasks>   one query of TaskIndex::pick (default comparison settings)
 //   BM_PickLinear/...                   the reference linear scan (pick_example_linear)
+//   BM_PickAgp/<robot>/<dataset>/<tasks>/<scene>  what AgpPlanner's line 1 runs per query with a
+//                                       scene's settings: pick() without the query's obstacles
+//                                       (the lower bound), then, when that finds a task,
+//                                       pick_nearest() of the scene's 6 examples with them;
+//                                       scene 0: thesis_c (max_distance 8, h2 1), scene 1:
+//                                       thesis_b and thesis_d (max_distance 16, default h2). The
+//                                       query's obstacles come precomputed, as in BM_Pick.
 //   BM_Insert/<durable>                 one insert into an SQLite file (one transaction, WAL)
 //   BM_Open/<tasks>                     opening a file database and loading it into memory
 //
@@ -207,6 +214,39 @@ void BM_PickLinear(benchmark::State& state) {
   state.SetLabel(std::string(kRobot[robot_id]) + "/" + kDataset[dataset]);
 }
 
+// AgpPlanner::plan's line 1 (agp_planner.hpp) with the settings of the shipped thesis scenes
+// that set six examples and a wider threshold than the library default.
+void BM_PickAgp(benchmark::State& state) {
+  const int robot_id = static_cast<int>(state.range(0));
+  const int dataset = static_cast<int>(state.range(1));
+  const int n = static_cast<int>(state.range(2));
+  const int scene = static_cast<int>(state.range(3));
+  const Fixture& f = fixture(robot_id, dataset, n);
+  TaskComparisonSettings settings;
+  settings.max_distance = scene == 0 ? 8.0 : 16.0;
+  if (scene == 0) settings.h2 = 1.0;
+  constexpr std::size_t kExamples = 6;
+  std::vector<ExampleMatch> picked;
+  picked.reserve(kExamples);
+  std::size_t i = 0, queries = 0, examples = 0, found = 0;
+  for (auto _ : state) {
+    const TaskRecord& q = f.queries[i++ % f.queries.size()];
+    const ExampleMatch bound = f.index->pick(q.init(), q.goal(), LocalObstacles{}, settings);
+    picked.clear();
+    if (bound.found()) {
+      f.index->pick_nearest(q.init(), q.goal(), q.obstacles, settings, kExamples, picked);
+      ++found;
+    }
+    benchmark::DoNotOptimize(picked.data());
+    examples += picked.size();
+    ++queries;
+  }
+  state.SetLabel(std::string(kRobot[robot_id]) + "/" + kDataset[dataset] +
+                 (scene == 0 ? "/thesis_c" : "/thesis_b,d"));
+  state.counters["examples"] = static_cast<double>(examples) / static_cast<double>(queries);
+  state.counters["found"] = static_cast<double>(found) / static_cast<double>(queries);
+}
+
 void pick_args(benchmark::internal::Benchmark* b) {
   for (int robot_id : {0, 1})
     for (int dataset : {0, 1, 2})
@@ -214,6 +254,9 @@ void pick_args(benchmark::internal::Benchmark* b) {
 }
 
 BENCHMARK(BM_Pick)->Apply(pick_args)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_PickAgp)
+    ->ArgsProduct({{0, 1}, {0, 1, 2}, {100000}, {0, 1}})
+    ->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_PickLinear)
     ->Args({0, 1, 10000})
     ->Args({1, 1, 10000})

@@ -16,7 +16,8 @@
 # until clear of the start).
 #
 # The board was over the back half (z = 1.38) and the targets 18-22 cm above the top until
-# session 14: plain RRT-Connect then needed about a seventh of (c)'s work per task, where the
+# commit 43100f6: plain RRT-Connect then needed about a quarter of (c)'s checks per task on seed
+# 1 (1613 against 6585; docs/scenarios.md), where the
 # thesis's RRT spent 0.73 of (c)'s time on (d) (Table 2.1); over seeds 1-5 it now needs half of
 # (c)'s mean and two thirds of its median checks per task (docs/scenarios.md: the rule and the
 # variants measured).

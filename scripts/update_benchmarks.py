@@ -11,7 +11,7 @@ prose around the blocks interprets them.
     AGP_TASKS=50 python3 scripts/update_benchmarks.py planning   # a quicker planning run
 
 Blocks: collision kinematics mocap taskdb nn planning sensitivity threshold blocked seeds
-replay smoothing targets.
+replay smoothing trees targets.
 Run from a release build (`bash scripts/build.sh release`); the tools are taken from build/bin.
 """
 
@@ -214,46 +214,68 @@ def time_split(dirs):
             "all.\n\n" + "\n".join(rows) + "\n")
 
 
-# The main settings the thesis leaves open (docs/agp.md), each varied alone around the default.
+# The main settings the thesis leaves open (docs/agp.md), each varied alone around the scene's
+# settings (the library defaults where its file sets none).
 SENSITIVITY = [
     ("max_distance", ["1", "2", "4", "8", "1e9"]),
+    ("h1", ["0.5", "1", "2"]),
     ("h2", ["0", "1", "4", "16"]),
+    ("obstacle_range", ["0.25", "0.5", "1"]),
     ("max_per_frame", ["1", "4", "0"]),
     ("threshold1", ["0.3", "1", "3"]),
     ("threshold2", ["0.1", "0.25", "0.5"]),
     ("radius_factor", ["1.2", "1.5", "2.5"]),
     ("line_tolerance", ["0.005", "0.02", "0.08"]),
 ]
-SENSITIVITY_SCENARIO = os.environ.get("AGP_SENSITIVITY_SCENARIO", "thesis_a")
+# thesis_a repeats one init and goal (only the obstacle term tells its tasks apart); thesis_c
+# draws both anew, so h1 and the configuration part of the threshold show there.
+SENSITIVITY_SCENES = os.environ.get("AGP_SENSITIVITY_SCENES", "thesis_a,thesis_c").split(",")
 
 
 def agp_run(scene, key, value, tag):
-    """One `agp bench --planners agp --agp KEY=VALUE` run (key None: no --agp): its summary and
-    its command."""
-    extra = ["--agp", f"{key}={value}"] if key is not None else []
+    """One `agp bench --planners agp --agp KEY=VALUE` run (key None: no --agp; a list of
+    KEY=VALUE texts: all of them): its summary and its command."""
+    if key is None:
+        extra = []
+    elif isinstance(key, list):
+        extra = ["--agp", *key]
+    else:
+        extra = ["--agp", f"{key}={value}"]
     d, c = bench_dirs([scene], "agp", extra=extra, tag=tag)
     with open(os.path.join(d[0], "summary.json")) as f:
         return json.load(f)["planners"][0], c
 
 
 def sensitivity_block():
-    base, cmds = bench_dirs([SENSITIVITY_SCENARIO], "rrtconnect,agp", tag="sens_base")
-    with open(os.path.join(base[0], "summary.json")) as f:
-        ref = {p["planner"]: p for p in json.load(f)["planners"]}
-    rrt = ref["rrtconnect"]["total_time_s"]
-    rows = ["| setting | value | AGP total s | AGP / RRT-Connect | success | median ms | p99 ms | "
-            "checks/task | DB entries |", "|---|---:|---:|---:|---:|---:|---:|---:|---:|"]
+    base, cmds = bench_dirs(SENSITIVITY_SCENES, "rrtconnect,agp", tag="sens_base")
+    rrt, ref_checks = {}, {}
+    for s, d in zip(SENSITIVITY_SCENES, base):
+        with open(os.path.join(d, "summary.json")) as f:
+            p = {x["planner"]: x for x in json.load(f)["planners"]}
+        rrt[s] = p["rrtconnect"]["total_time_s"]
+        ref_checks[s] = p["rrtconnect"]["mean_collision_checks"]
+    rows = ["| setting | value | " + " | ".join(SENSITIVITY_SCENES) + " |",
+            "|---|---:|" + "---:|" * len(SENSITIVITY_SCENES)]
     for key, values in SENSITIVITY:
         for v in values:
-            p, c = agp_run(SENSITIVITY_SCENARIO, key, v, f"sens_{key}_{v}")
-            cmds += c
-            rows.append(f"| {key} | {v} | {p['total_time_s']:.3f} | "
-                        f"{p['total_time_s'] / rrt:.2f} | {100 * p['success_rate']:.1f} % | "
-                        f"{p['median_ms']:.2f} | {p['p99_ms']:.2f} | "
-                        f"{p['mean_collision_checks']:.0f} | {p['db_entries']} |")
-    note = (f"\nScenario {SENSITIVITY_SCENARIO}, {TASKS} tasks, seed 1. RRT-Connect in the same "
-            f"run: {rrt:.3f} s total. Each row changes one setting from its default.\n\n")
-    return stamp(cmds[:2] + ["... one run per row, --agp KEY=VALUE"]) + note + "\n".join(rows) + "\n"
+            cells = []
+            for s in SENSITIVITY_SCENES:
+                p, c = agp_run(s, key, v, f"sens_{key}_{v}")
+                cmds += c
+                cells.append(f"{p['mean_collision_checks'] / ref_checks[s]:.2f} "
+                             f"({p['total_time_s'] / rrt[s]:.2f}; {p['p99_ms']:.2f} ms; "
+                             f"{100 * p['success_rate']:.1f} %; {p['db_entries']})")
+            rows.append(f"| {key} | {v} | " + " | ".join(cells) + " |")
+    rows.append("| RRT-Connect checks/task, total s | | " + " | ".join(
+        f"{ref_checks[s]:.0f}, {rrt[s]:.3f}" for s in SENSITIVITY_SCENES) + " |")
+    note = (f"\n{TASKS} tasks, seed 1, 5 s limit. RRT-Connect runs once per scene, in the first "
+            "run; each row is one AGP run per scene with one setting changed from the scene "
+            "file's (the library default where the file sets none). Each cell: AGP checks per "
+            "task / RRT-Connect's (machine-independent; the ranking to read), then (AGP total time "
+            "/ RRT-Connect's, separate processes; AGP's p99 per task; success; database entries "
+            "at the end).\n\n")
+    return (stamp(cmds[:len(SENSITIVITY_SCENES)] + ["... one run per row and scene, --agp "
+                                                    "KEY=VALUE"]) + note + "\n".join(rows) + "\n")
 
 
 # The similarity threshold on every thesis scene and the unstructured one: the setting the
@@ -290,7 +312,11 @@ def threshold_block():
 # What a tree does with a blocked attractor and how many examples guide a query
 # (guided_planning.hpp, docs/agp.md): the thesis literal (skip_blocked=0: one example, uniform
 # once blocked) against the defaults and one change from them per row, on every thesis scene.
-BLOCKED = [("skip_blocked", "0"), ("max_examples", "1"), ("blocked_uniform_iterations", "0"),
+# Algorithm 2 as the thesis writes it: one example, a blocked attractor kept until the uniform
+# tree comes within threshold2, uniform once past the last attractor, line 11's test on every
+# iteration (no CONNECT).
+LITERAL = ["skip_blocked=0", "max_examples=1", "aim_at_other_root=0", "connect_when_uniform=0"]
+BLOCKED = [(LITERAL, None), ("skip_blocked", "0"), ("max_examples", "1"), ("blocked_uniform_iterations", "0"),
            ("blocked_uniform_iterations", "128"), ("max_examples", "3"), ("max_examples", "6"),
            ("recycle_iterations", "0"), ("recycle_iterations", "512"),
            (None, None)]  # the last row: the scene files' settings, nothing overridden
@@ -306,11 +332,15 @@ def blocked_block():
     for key, v in BLOCKED:
         cells = []
         for s in THESIS:
-            p, c = agp_run(s, key, v, f"blk_{key}_{v}" if key is not None else "blk_scene")
+            tag = ("blk_literal" if isinstance(key, list) else
+                   f"blk_{key}_{v}" if key is not None else "blk_scene")
+            p, c = agp_run(s, key, v, tag)
             cmds += c
             cells.append(f"{p['total_time_s'] / rrt[s]:.2f} ({p['p99_ms']:.1f} ms, "
                          f"{p['mean_collision_checks']:.0f})")
-        label = "scene files' settings" if key is None else f"{key}={v}"
+        label = ("scene files' settings" if key is None else
+                 "Algorithm 2 literally: " + ", ".join(key) if isinstance(key, list) else
+                 f"{key}={v}")
         rows.append(f"| {label} | " + " | ".join(cells) + " |")
     rows.append("| RRT-Connect total s | " + " | ".join(f"{rrt[s]:.4g}" for s in THESIS) + " |")
     note = (f"\n{TASKS} tasks, seed 1, 5 s limit. Each cell: AGP total time / RRT-Connect total "
@@ -462,6 +492,36 @@ def replay_block():
     return stamp(cmds) + note + "\n".join(parts)
 
 
+def trees_block():
+    """Tree sizes per query (both trees, `nodes` of tasks.csv) of the planning and seeds blocks'
+    runs: the sizes the nearest-neighbour structure serves (docs/planning.md)."""
+    rows = ["| scene | planner | runs | tasks | median | p90 | p99 | max |",
+            "|---|---|---:|---:|---:|---:|---:|---:|"]
+    shas = set()
+    for s in THESIS + ["unstructured"]:
+        dirs = [os.path.join(OUT, s)] + [os.path.join(OUT, f"seed{k}_{s}") for k in SEEDS]
+        dirs = [d for d in dirs if os.path.exists(os.path.join(d, "tasks.csv"))]
+        for d in dirs:
+            with open(os.path.join(d, "summary.json")) as f:
+                shas.add(json.load(f)["git_sha"][:12])
+        for planner in ("rrtconnect", "agp"):
+            nodes = []
+            for d in dirs:
+                with open(os.path.join(d, "tasks.csv")) as f:
+                    nodes += [int(r["nodes"]) for r in csv.DictReader(f)
+                              if r["planner"] == planner]
+            if not nodes:
+                continue
+            nodes.sort()
+            q = lambda x: nodes[min(len(nodes) - 1, int(x * len(nodes)))]
+            rows.append(f"| {s} | {planner} | {len(dirs)} | {len(nodes)} | {q(0.5)} | {q(0.9)} "
+                        f"| {q(0.99)} | {nodes[-1]} |")
+    return (f"Computed {datetime.date.today().isoformat()} from the tasks.csv of the planning "
+            f"block's seed-1 runs and the seeds block's runs in `build/benchmarks/` (written by "
+            f"git {', '.join(sorted(shas))}): tree nodes per query, both trees.\n\n" +
+            "\n".join(rows) + "\n")
+
+
 def load_gbench(binary):
     path = os.path.join(OUT, binary + ".json")
     if not os.path.exists(path):
@@ -506,6 +566,11 @@ def targets_block():
             us = b["cpu_time"] * {"ns": 1e-3, "us": 1.0, "ms": 1e3, "s": 1e6}[b["time_unit"]]
             add(f"pick in a 10^5-task database <= 100 us (`{name}` {b.get('label', '')})",
                 f"{us:.0f} us", us <= 100)
+    for name, b in sorted(tdb.items()):  # what AgpPlanner runs with the scenes' settings
+        if name.startswith("BM_PickAgp/") and "/100000/" in name:
+            us = b["cpu_time"] * {"ns": 1e-3, "us": 1.0, "ms": 1e3, "s": 1e6}[b["time_unit"]]
+            add(f"AGP's pick of 6 examples in a 10^5-task database <= 100 us (`{name}` "
+                f"{b.get('label', '')})", f"{us:.0f} us", us <= 100)
     for s in THESIS:
         p = load_summary(s)
         if not p or "agp" not in p or "rrtconnect" not in p:
@@ -543,12 +608,21 @@ def targets_block():
         tasks = sum(p["agp"]["tasks"] for p in runs)
         add(f"{s}, seeds {seeds}: AGP success 100 %", f"{100 * solved / tasks:.1f} %",
             solved == tasks)
+        med = max(p["agp"]["median_ms"] for p in runs)
+        p99 = max(p["agp"]["p99_ms"] for p in runs)
+        add(f"{s}, seeds {seeds}, each: AGP median <= 1 ms, p99 <= 16.7 ms (the largest)",
+            f"{med:.2f} / {p99:.2f} ms", med <= 1.0 and p99 <= 16.7)
     u = load_summary("unstructured")
     if u and "agp" in u and "rrtconnect" in u:
         r = u["agp"]["total_time_s"] / u["rrtconnect"]["total_time_s"]
-        add("unstructured: AGP / RRT-Connect total time <= 1.1", f"{r:.2f}", r <= 1.1)
+        c = u["agp"]["mean_collision_checks"] / u["rrtconnect"]["mean_collision_checks"]
+        add("unstructured: AGP / RRT-Connect total time <= 1.1 (checks ratio beside it)",
+            f"{r:.2f} (checks {c:.2f})", r <= 1.1)
+    missed = [r.split(" | ")[0].lstrip("| ") for r in rows[2:] if r.endswith("**no** |")]
+    summary = ("Missed: " + "; ".join(missed) + "." if missed else "Every target above is met.")
     return (f"Computed {datetime.date.today().isoformat()} from the raw outputs in "
-            f"`build/benchmarks/` written by the other blocks.\n\n" + "\n".join(rows) + "\n")
+            f"`build/benchmarks/` written by the other blocks.\n\n" + "\n".join(rows) +
+            "\n\n" + summary + "\n")
 
 
 BLOCKS = {
@@ -564,6 +638,7 @@ BLOCKS = {
     "seeds": seeds_block,
     "replay": replay_block,  # after planning: replays the longest tasks of its runs
     "smoothing": smoothing_block,
+    "trees": trees_block,  # reads the planning and seeds blocks' outputs
     "targets": targets_block,  # last: reads the outputs of the others
 }
 

@@ -69,8 +69,16 @@ int run_plan(const PlanOptions& o) {
   const std::uint64_t seed = o.seed_given ? o.seed : scenario.default_seed;
   AGP_DEMAND(o.task >= 0, "--task must be >= 0, got " << o.task);
   Task task = make_task(scenario, seed, o.task);
-  if (!o.start.empty()) task.start = parse_config(o.start, scenario.group.nq, "--start");
-  if (!o.goal.empty()) task.goal = parse_config(o.goal, scenario.group.nq, "--goal");
+  // An explicit configuration replaces the generated one, and with it the IK target it was
+  // solved for: the path file must not name a target the path does not reach.
+  if (!o.start.empty()) {
+    task.start = parse_config(o.start, scenario.group.nq, "--start");
+    task.start_target.reset();
+  }
+  if (!o.goal.empty()) {
+    task.goal = parse_config(o.goal, scenario.group.nq, "--goal");
+    task.goal_target.reset();
+  }
 
   CollisionChecker checker(scenario.model, scenario.group, scenario.collision,
                            scenario.disabled_collisions);

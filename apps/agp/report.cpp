@@ -42,7 +42,10 @@ constexpr ThesisColumn kTable21[] = {
     {"thesis_c", "3(c)", 226.879, 302.501, 13},
     {"thesis_d", "3(d)", 153.342, 221.329, 13},
 };
-constexpr double kThesisAgpSuccess = 0.985;  // figure 2.5's text: AGP 98.5 %, RRT 94 %
+// Figure 2.5's text gives one success rate per planner over all its experiments, not one per
+// scenario: AGP 98.5 %, RRT 94 %.
+constexpr double kThesisAgpSuccess = 0.985;
+constexpr double kThesisRrtSuccess = 0.94;
 
 json load_summary(const std::string& dir) {
   const std::string file = dir + "/summary.json";
@@ -154,10 +157,9 @@ std::string thesis_table(const std::vector<json>& runs) {
     const auto a = total(r, "agp"), b = total(r, "rrtconnect");
     return a && b && *b > 0 ? fmt(*a / *b, 2) : std::string("-");
   });
-  row("AGP success, thesis / ours", [](const ThesisColumn&, const json& r) {
+  row("AGP success, ours", [](const ThesisColumn&, const json& r) {
     const json* p = planner_of(r, "agp");
-    return fmt(100 * kThesisAgpSuccess, 1) + " % / " +
-           (p ? fmt(100 * (*p)["success_rate"].get<double>(), 1) + " %" : std::string("-"));
+    return p ? fmt(100 * (*p)["success_rate"].get<double>(), 1) + " %" : std::string("-");
   });
   row("RRT-Connect success, ours", [](const ThesisColumn&, const json& r) {
     const json* p = planner_of(r, "rrtconnect");
@@ -181,7 +183,9 @@ std::string thesis_table(const std::vector<json>& runs) {
        << (*ours[i])["seed"].get<std::uint64_t>() << ", limit "
        << fmt((*ours[i])["time_limit_s"].get<double>(), 1) << " s)";
   }
-  os << ". The thesis ran 200 tasks per scenario with a 5 s limit on 2007 hardware.\n";
+  os << ". The thesis ran 200 tasks per scenario with a 5 s limit on 2007 hardware and gives "
+        "one success rate per planner over all four scenarios (the text of its figure 2.5): AGP "
+     << fmt(100 * kThesisAgpSuccess, 1) << " %, RRT " << fmt(100 * kThesisRrtSuccess, 0) << " %.\n";
   return os.str();
 }
 

@@ -75,6 +75,14 @@ const AgpSettingKey kAgpSettingKeys[] = {
      [](AgpSettings& s, TaskDatabaseOptions&, double v) {
        s.planning.connect_when_uniform = v == 1.0;
      }},
+    {"aim_at_other_root",
+     "1: past its last attractor a tree aims at the other tree's root, 0: it samples uniformly "
+     "at once (Algorithm 2 literally)",
+     KeyKind::kFlag, 0,
+     [](AgpSettings& s, TaskDatabaseOptions&, double v) {
+       s.planning.after_last =
+           v == 1.0 ? AfterLastAttractor::kOtherRoot : AfterLastAttractor::kUniform;
+     }},
     {"max_examples", "examples whose attractors guide a query, closest first (1: the thesis's)",
      KeyKind::kWhole, 64,
      [](AgpSettings& s, TaskDatabaseOptions&, double v) {

@@ -969,6 +969,8 @@ CREATE TABLE tasks (
   id                    INTEGER PRIMARY KEY,
   created_at            TEXT    NOT NULL,
   scenario              TEXT    NOT NULL,
+  model_signature       TEXT    NOT NULL,
+  group_name            TEXT    NOT NULL,
   source                TEXT    NOT NULL CHECK (source IN ('scratch', 'guided')),
   example_id            INTEGER,
   nq                    INTEGER NOT NULL CHECK (nq > 0),
@@ -998,6 +1000,8 @@ struct TaskDatabase::Sqlite {
   sqlite3_stmt* begin = nullptr;
   sqlite3_stmt* insert = nullptr;
   sqlite3_stmt* commit = nullptr;
+  // Written into every row (issue 3: each task carries the model and group it was planned for).
+  std::string model_signature, group_name;
   ~Sqlite() {
     stop_writer(path);
     for (sqlite3_stmt* st : {begin, insert, commit}) sqlite3_finalize(st);
@@ -1239,7 +1243,8 @@ TaskDatabase::TaskDatabase(const std::string& path, const ConfigSpace& space,
   Statement s(
       db,
       "SELECT id, created_at, scenario, source, example_id, nq, init, goal, num_attractors, "
-      "attractors, validation_insertions, obstacles FROM tasks ORDER BY id",
+      "attractors, validation_insertions, obstacles, model_signature, group_name FROM tasks "
+      "ORDER BY id",
       file);
   const int nq = space.nq();
   while (s.step(file)) {
@@ -1258,6 +1263,12 @@ TaskDatabase::TaskDatabase(const std::string& path, const ConfigSpace& space,
                                       << " bytes, not a whole number of doubles");
       return bytes == 0 ? std::vector<double>{} : decode_doubles(b, bytes);
     };
+    // The file's meta table matched this model and group; a row that says otherwise was not
+    // written by this agp for this file.
+    AGP_DEMAND(text(12) == signature_.hash_hex() && text(13) == signature_.group_name,
+               what << " was planned for group '" << text(13) << "' (signature " << text(12)
+                    << "), not for this database's group '" << signature_.group_name
+                    << "' (signature " << signature_.hash_hex() << ")");
     r.created_at = text(1);
     r.scenario = text(2);
     try {
@@ -1290,6 +1301,8 @@ TaskDatabase::TaskDatabase(const std::string& path, const ConfigSpace& space,
   }
   index_.rebuild();
   db_->path = file;
+  db_->model_signature = signature_.hash_hex();
+  db_->group_name = signature_.group_name;
   if (options_.write_behind && !options_.read_only) db_->start_writer(file);
 }
 
@@ -1312,8 +1325,8 @@ std::int64_t TaskDatabase::Sqlite::write(const TaskRecord& record, std::int64_t 
     sqlite3_stmt* st =
         prepared(insert,
                  "INSERT INTO tasks (id, created_at, scenario, source, example_id, nq, init, goal, "
-                 "num_attractors, attractors, validation_insertions, obstacles) "
-                 "VALUES (?12, ?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11)",
+                 "num_attractors, attractors, validation_insertions, obstacles, model_signature, "
+                 "group_name) VALUES (?12, ?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?13, ?14)",
                  file);
     const std::string source(to_string(record.source));
     sqlite3_bind_text(st, 1, record.created_at.c_str(), -1, SQLITE_TRANSIENT);
@@ -1335,6 +1348,8 @@ std::int64_t TaskDatabase::Sqlite::write(const TaskRecord& record, std::int64_t 
       sqlite3_bind_int64(st, 12, id);
     else
       sqlite3_bind_null(st, 12);  // NULL: SQLite picks the next rowid
+    sqlite3_bind_text(st, 13, model_signature.c_str(), -1, SQLITE_STATIC);
+    sqlite3_bind_text(st, 14, group_name.c_str(), -1, SQLITE_STATIC);
     step_done(st, file);
     const std::int64_t written = sqlite3_last_insert_rowid(db);
     step_done(prepared(commit, "COMMIT", file), file);

@@ -8,6 +8,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -198,6 +199,30 @@ TEST_F(CliTest, PlanWritesThePathAndRepeatsItBitForBit) {
   EXPECT_EQ(j.at("path"), k.at("path"));
   EXPECT_EQ(j.at("raw_path"), k.at("raw_path"));
   EXPECT_EQ(j.at("collision_checks"), k.at("collision_checks"));
+}
+
+// An explicit --goal replaces the generated goal and the IK target it was solved for: the file
+// names no target the path was not planned to. Same values given explicitly: same path.
+TEST_F(CliTest, PlanWithAnExplicitGoalNamesNoGeneratedTarget) {
+  const std::string scene = std::string(AGP_SOURCE_DIR) + "/scenarios/thesis_c.yaml";
+  const auto plan =
+      with({"plan", "--scenario", scene, "--task", "0", "--planner", "rrtconnect"}, kBudget);
+  ASSERT_EQ(agp(with(plan, {"--out", (dir_ / "a.json").string()})).exit_code, 0);
+  const auto a = nlohmann::json::parse(read_file(dir_ / "a.json"));
+  ASSERT_EQ(a.at("status"), "solved");
+  ASSERT_TRUE(a.contains("goal_target"));  // thesis_c's goals are wrist targets
+  std::string goal;
+  for (const auto& v : a.at("raw_path").back()) {
+    char buf[40];
+    std::snprintf(buf, sizeof buf, "%.17g", v.get<double>());
+    if (!goal.empty()) goal += ',';
+    goal += buf;
+  }
+  ASSERT_EQ(agp(with(plan, {"--goal", goal, "--out", (dir_ / "b.json").string()})).exit_code, 0);
+  const auto b = nlohmann::json::parse(read_file(dir_ / "b.json"));
+  EXPECT_FALSE(b.contains("goal_target"));
+  EXPECT_EQ(a.contains("start_target"), b.contains("start_target"));
+  EXPECT_EQ(a.at("raw_path"), b.at("raw_path"));
 }
 
 // --smooth and --partial-shortcuts reach the planner's post-processing and only it: the same

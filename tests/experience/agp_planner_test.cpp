@@ -273,9 +273,23 @@ TEST_F(AgpPlannerTest, ReplayingAStoredTaskPicksItAndStoresNothing) {
   EXPECT_EQ(again.example_attractors, static_cast<int>(first.extraction.indices.size()));
   EXPECT_EQ(again.decision, InsertDecision::kSkippedSimilar);
   EXPECT_EQ(db.size(), 1u);
-  // Its own attractors solve it with fewer iterations than the search from scratch (2.3.2:
-  // "trivially solved by the attractors").
-  EXPECT_LE(again.plan.stats.iterations, first.plan.stats.iterations);
+  // Its own attractors solve it within a walk along them (2.3.2: "trivially solved by the
+  // attractors"): the chain start, a_1 .. a_k, goal is no longer than the raw path it was taken
+  // from, and a tree walks a segment in ceil(length / range) EXTENDs, the trees taking turns.
+  // Over several planner seeds. The toy task is easy from scratch too; the same bound against
+  // searches of hundreds of iterations: AgpScenario.ReplayingAThesisTaskIsAWalkAlongItsAttractors.
+  const double range = settings().planning.planner.range;
+  const auto k = static_cast<double>(first.extraction.indices.size());
+  const double bound = 2.0 * (first.plan.raw_length / range + k + 2.0) + 2.0;
+  for (std::uint64_t seed = 8; seed < 16; ++seed) {
+    const AgpResult r = agp.plan(checker, t.env, as_config(t.start), as_config(t.goal), seed);
+    ASSERT_TRUE(r.solved()) << "seed " << seed;
+    EXPECT_TRUE(r.guided()) << "seed " << seed;
+    EXPECT_LE(static_cast<double>(r.plan.stats.iterations), bound)
+        << "seed " << seed << ": " << r.plan.stats.iterations << " iterations, from scratch "
+        << first.plan.stats.iterations;
+  }
+  EXPECT_EQ(db.size(), 1u);
 }
 
 TEST_F(AgpPlannerTest, SameSeedsSameDecisionsAndPaths) {

@@ -79,5 +79,47 @@ TEST(AgpScenario, HumanoidBookshelfSequenceWithAFileDatabase) {
   std::filesystem::remove_all(dir);
 }
 
+// Thesis 2.3.2: a task replayed with the attractors extracted from its own solution is
+// "trivially solved". On thesis_b (random queries through the narrow window) the search from
+// scratch takes hundreds to thousands of iterations; the replay, whatever the planner seed,
+// takes no more than a walk along the attractor chain: ceil(length / range) EXTENDs per
+// segment, the chain no longer than the raw path, the two trees taking turns.
+TEST(AgpScenario, ReplayingAThesisTaskIsAWalkAlongItsAttractors) {
+  const Scenario sc = load_scenario(std::string(AGP_SOURCE_DIR) + "/scenarios/thesis_b.yaml");
+  const std::vector<Task> tasks = make_tasks(sc, sc.default_seed, 6);
+  CollisionChecker checker(sc.model, sc.group, sc.collision, sc.disabled_collisions);
+  checker.set_attached(sc.attached);
+  const ConfigSpace space(sc.model, sc.group);
+  AgpSettings settings;
+  settings.scenario = sc.name;
+  settings.planning.planner.time_limit_s = 0.0;
+  settings.planning.planner.max_iterations = 200000;
+  const double range = settings.planning.planner.range;
+  int hard = 0;
+  for (std::size_t i = 0; i < tasks.size(); ++i) {
+    const Task& t = tasks[i];
+    const ConfigView start(t.start.data(), t.start.size()), goal(t.goal.data(), t.goal.size());
+    TaskDatabase db(":memory:", space, model_signature(sc.model, sc.group));
+    AgpPlanner agp(sc.model, sc.group, db, settings);
+    checker.set_environment(t.environment);
+    const AgpResult first = agp.plan(checker, t.environment, start, goal, 50 + i);
+    ASSERT_TRUE(first.solved()) << "task " << i;
+    if (!first.inserted()) continue;  // an easy task is not stored (conciseness rule)
+    const auto k = static_cast<double>(first.extraction.indices.size());
+    const double bound = 2.0 * (first.plan.raw_length / range + k + 2.0) + 2.0;
+    hard += static_cast<double>(first.plan.stats.iterations) > 4.0 * bound;
+    for (std::uint64_t seed = 0; seed < 8; ++seed) {
+      const AgpResult r = agp.plan(checker, t.environment, start, goal, 1000 + seed);
+      ASSERT_TRUE(r.solved()) << "task " << i << " seed " << seed;
+      EXPECT_EQ(r.example_id, first.inserted_id) << "task " << i;
+      EXPECT_LE(static_cast<double>(r.plan.stats.iterations), bound)
+          << "task " << i << " seed " << seed << ": " << r.plan.stats.iterations
+          << " iterations; from scratch " << first.plan.stats.iterations << ", "
+          << first.extraction.indices.size() << " attractors";
+    }
+  }
+  EXPECT_GE(hard, 3) << "the searches from scratch must be long, or the bound says nothing";
+}
+
 }  // namespace
 }  // namespace agp

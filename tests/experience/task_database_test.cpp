@@ -739,6 +739,11 @@ TEST_F(TaskDatabaseTest, RoundTripKeepsEveryFieldBitForBit) {
   EXPECT_EQ(raw_query(file, "SELECT value FROM meta WHERE key = 'model_signature'"),
             signature.hash_hex());
   EXPECT_EQ(raw_query(file, "SELECT count(*) FROM tasks"), "6");
+  // Every row names the model and group it was planned for.
+  EXPECT_EQ(raw_query(file, "SELECT count(*) FROM tasks WHERE model_signature = '" +
+                                signature.hash_hex() + "' AND group_name = '" +
+                                signature.group_name + "'"),
+            "6");
 
   TaskDatabase db(file, space, signature);
   expect_stored(written, db);
@@ -751,6 +756,29 @@ TEST_F(TaskDatabaseTest, RoundTripKeepsEveryFieldBitForBit) {
   EXPECT_EQ(db.pick(t.init(), t.goal(), t.obstacles, {}).id, t.id);
   // New ids continue after the old ones.
   EXPECT_EQ(db.insert(random_task(rng, 1, 1)), 7);
+}
+
+// The meta table vouches for the file; a row that names another model or group (written by
+// hand or by another tool) is refused by its id rather than planned with.
+TEST_F(TaskDatabaseTest, ARowOfAnotherModelIsRefused) {
+  TempDir dir;
+  const std::string file = dir.file("rows.db");
+  Rng rng(3);
+  {
+    TaskDatabase db(file, space, signature);
+    for (int i = 0; i < 3; ++i) db.insert(random_task(rng, 1, 2));
+  }
+  raw_exec(file, "UPDATE tasks SET model_signature = '0123abcd' WHERE id = 2");
+  std::string e = error_of([&] { TaskDatabase db(file, space, signature); });
+  EXPECT_NE(e.find("task 2"), std::string::npos) << e;
+  EXPECT_NE(e.find("0123abcd"), std::string::npos) << e;
+  raw_exec(file, "UPDATE tasks SET model_signature = '" + signature.hash_hex() +
+                     "', group_name = 'left_arm' WHERE id = 2");
+  e = error_of([&] { TaskDatabase db(file, space, signature); });
+  EXPECT_NE(e.find("left_arm"), std::string::npos) << e;
+  raw_exec(file, "UPDATE tasks SET group_name = '" + signature.group_name + "' WHERE id = 2");
+  TaskDatabase db(file, space, signature);
+  EXPECT_EQ(db.size(), 3u);
 }
 
 TEST_F(TaskDatabaseTest, InMemoryDatabase) {

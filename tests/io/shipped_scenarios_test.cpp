@@ -156,6 +156,15 @@ TEST(ShippedScenarios, AgpSettingsApply) {
     EXPECT_NO_THROW(apply_agp_setting(key + "=1", settings, db)) << key;
     EXPECT_FALSE(help.empty()) << key;
   }
+  // The flag of the thesis-literal reading past the last attractor (blocked block's row).
+  {
+    AgpSettings literal;
+    TaskDatabaseOptions literal_db;
+    apply_agp_setting("aim_at_other_root=0", literal, literal_db);
+    EXPECT_EQ(literal.planning.after_last, AfterLastAttractor::kUniform);
+    apply_agp_setting("aim_at_other_root=1", literal, literal_db);
+    EXPECT_EQ(literal.planning.after_last, AfterLastAttractor::kOtherRoot);
+  }
   try {
     apply_agp_setting("max_distanse=3", settings, db);
     ADD_FAILURE() << "an unknown key was accepted";

@@ -113,10 +113,10 @@ TEST(PandaPlanning, InvalidStartAndGoal) {
             PlanStatus::kInvalidGoal);
   // Folded into the floor.
   std::vector<double> in_floor{0.0, 1.7, 0.0, -0.1, 0.0, 3.0, 0.0};
-  if (!p.checker.is_valid(in_floor)) {
-    EXPECT_EQ(rrt_connect(p.space, p.checker, in_floor, p.goal, s).status,
-              PlanStatus::kInvalidStart);
-  }
+  ASSERT_TRUE(p.space.within_limits(in_floor));
+  ASSERT_FALSE(p.checker.is_valid(in_floor)) << "the posture must be in collision for this check";
+  EXPECT_EQ(rrt_connect(p.space, p.checker, in_floor, p.goal, s).status, PlanStatus::kInvalidStart);
+  EXPECT_EQ(rrt_connect(p.space, p.checker, p.start, in_floor, s).status, PlanStatus::kInvalidGoal);
 }
 
 TEST(PandaPlanning, ReplayWithOwnAttractorsIsFast) {

@@ -7,19 +7,24 @@ namespace agp {
 
 enum class PlanStatus {
   kSolved,
-  kTimeout,        // time or iteration budget exhausted
-  kInvalidStart,   // start in collision, out of limits or not finite
-  kInvalidGoal,    // goal in collision, out of limits or not finite
-  kInvalidInput,   // settings or dimensions wrong
+  kTimeout,       // time or iteration budget exhausted
+  kInvalidStart,  // start of the wrong size, not finite, out of limits or in collision
+  kInvalidGoal,   // goal of the wrong size, not finite, out of limits or in collision
+  kInvalidInput,  // settings, checker resolution, an empty space or attractors wrong
 };
 
 constexpr std::string_view to_string(PlanStatus s) {
   switch (s) {
-    case PlanStatus::kSolved: return "solved";
-    case PlanStatus::kTimeout: return "timeout";
-    case PlanStatus::kInvalidStart: return "invalid_start";
-    case PlanStatus::kInvalidGoal: return "invalid_goal";
-    case PlanStatus::kInvalidInput: return "invalid_input";
+    case PlanStatus::kSolved:
+      return "solved";
+    case PlanStatus::kTimeout:
+      return "timeout";
+    case PlanStatus::kInvalidStart:
+      return "invalid_start";
+    case PlanStatus::kInvalidGoal:
+      return "invalid_goal";
+    case PlanStatus::kInvalidInput:
+      return "invalid_input";
   }
   return "unknown";
 }

@@ -323,7 +323,8 @@ inline constexpr const char* kDefaultTaskDatabasePath = "agp_tasks.db";
 class TaskDatabase {
  public:
   static constexpr std::int32_t kApplicationId = 0x41475031;  // "AGP1"
-  static constexpr int kSchemaVersion = 2;                    // 2: obstacle_max_per_frame in meta
+  static constexpr int kSchemaVersion = 3;  // 2: obstacle_max_per_frame in meta; 3: every row
+                                            // carries model_signature and group_name
 
   // Opens the database at `path` ("" or ":memory:" for a transient in-memory one), creating it
   // when missing (unless options say otherwise), for the model and group of `signature`, whose

@@ -4,12 +4,14 @@
 // space metric; end-effector length is the caller's business (forward kinematics, see
 // agp/model/kinematics.hpp), through path_length_with().
 //
-// Fine re-validation (issue 3, item 2): before a planner returns a path it checks every
-// waypoint with is_valid() and every edge state by state with the space's own interpolation at
-// a resolution finer than the checker's (edge_resolution(checker) / divisor). This is a second,
-// independent computation of edge validity (it does not call the checker's edge routine), so a
-// thin obstacle between two of the checker's samples, or a bug in the batched edge code,
-// cannot reach a caller.
+// Fine re-validation (issue 3, item 2): before a planner returns a path, every edge is checked
+// state by state with the space's own interpolation at a resolution finer than the checker's
+// (edge_resolution(checker) / divisor), through is_valid / check_many, not the checker's edge
+// routine, so a thin obstacle between two of the checker's samples cannot reach a caller. With
+// PathHistory::kCheckerAccepted (the planners' own paths) the states the checker already
+// accepted (the waypoints, and its own edge states when it says how it segments an edge) are
+// trusted and only the states between them are checked: the spacing bound is the same, but
+// those states are not checked twice. kUnchecked checks every state, for paths from outside.
 
 #include <algorithm>
 #include <cmath>
