@@ -6,10 +6,11 @@
 //   BM_PickAgp/<robot>/<dataset>/<tasks>/<scene>  what AgpPlanner's line 1 runs per query with a
 //                                       scene's settings: pick() without the query's obstacles
 //                                       (the lower bound), then, when that finds a task,
-//                                       pick_nearest() of the scene's 6 examples with them;
-//                                       scene 0: thesis_c (max_distance 8, h2 1), scene 1:
-//                                       thesis_b and thesis_d (max_distance 16, default h2). The
-//                                       query's obstacles come precomputed, as in BM_Pick.
+//                                       pick_nearest() of the scene's examples with them;
+//                                       scene 0: thesis_c (max_distance 8, h2 1, 6 examples),
+//                                       1: thesis_d (max_distance 16, 6 examples), 2: thesis_b
+//                                       (max_distance 16, 3 examples). The query's obstacles
+//                                       come precomputed, as in BM_Pick.
 //   BM_Insert/<durable>                 one insert into an SQLite file (one transaction, WAL)
 //   BM_Open/<tasks>                     opening a file database and loading it into memory
 //
@@ -215,7 +216,7 @@ void BM_PickLinear(benchmark::State& state) {
 }
 
 // AgpPlanner::plan's line 1 (agp_planner.hpp) with the settings of the shipped thesis scenes
-// that set six examples and a wider threshold than the library default.
+// that set a wider threshold than the library default (their agp: maps).
 void BM_PickAgp(benchmark::State& state) {
   const int robot_id = static_cast<int>(state.range(0));
   const int dataset = static_cast<int>(state.range(1));
@@ -225,24 +226,24 @@ void BM_PickAgp(benchmark::State& state) {
   TaskComparisonSettings settings;
   settings.max_distance = scene == 0 ? 8.0 : 16.0;
   if (scene == 0) settings.h2 = 1.0;
-  constexpr std::size_t kExamples = 6;
+  const std::size_t examples_wanted = scene == 2 ? 3 : 6;
   std::vector<ExampleMatch> picked;
-  picked.reserve(kExamples);
+  picked.reserve(examples_wanted);
   std::size_t i = 0, queries = 0, examples = 0, found = 0;
   for (auto _ : state) {
     const TaskRecord& q = f.queries[i++ % f.queries.size()];
     const ExampleMatch bound = f.index->pick(q.init(), q.goal(), LocalObstacles{}, settings);
     picked.clear();
     if (bound.found()) {
-      f.index->pick_nearest(q.init(), q.goal(), q.obstacles, settings, kExamples, picked);
+      f.index->pick_nearest(q.init(), q.goal(), q.obstacles, settings, examples_wanted, picked);
       ++found;
     }
     benchmark::DoNotOptimize(picked.data());
     examples += picked.size();
     ++queries;
   }
-  state.SetLabel(std::string(kRobot[robot_id]) + "/" + kDataset[dataset] +
-                 (scene == 0 ? "/thesis_c" : "/thesis_b,d"));
+  const char* kScene[] = {"/thesis_c", "/thesis_d", "/thesis_b"};
+  state.SetLabel(std::string(kRobot[robot_id]) + "/" + kDataset[dataset] + kScene[scene]);
   state.counters["examples"] = static_cast<double>(examples) / static_cast<double>(queries);
   state.counters["found"] = static_cast<double>(found) / static_cast<double>(queries);
 }
@@ -255,7 +256,7 @@ void pick_args(benchmark::internal::Benchmark* b) {
 
 BENCHMARK(BM_Pick)->Apply(pick_args)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_PickAgp)
-    ->ArgsProduct({{0, 1}, {0, 1, 2}, {100000}, {0, 1}})
+    ->ArgsProduct({{0, 1}, {0, 1, 2}, {100000}, {0, 1, 2}})
     ->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_PickLinear)
     ->Args({0, 1, 10000})

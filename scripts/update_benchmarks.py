@@ -569,7 +569,7 @@ def targets_block():
     for name, b in sorted(tdb.items()):  # what AgpPlanner runs with the scenes' settings
         if name.startswith("BM_PickAgp/") and "/100000/" in name:
             us = b["cpu_time"] * {"ns": 1e-3, "us": 1.0, "ms": 1e3, "s": 1e6}[b["time_unit"]]
-            add(f"AGP's pick of 6 examples in a 10^5-task database <= 100 us (`{name}` "
+            add(f"AGP's pick of a scene's examples in a 10^5-task database <= 100 us (`{name}` "
                 f"{b.get('label', '')})", f"{us:.0f} us", us <= 100)
     for s in THESIS:
         p = load_summary(s)
