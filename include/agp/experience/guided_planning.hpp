@@ -294,7 +294,8 @@ PlannerResult guided_plan(const S& space, C& checker, ConfigView start, ConfigVi
             g.exhausted = true;
             const std::uint64_t k = std::min<std::uint64_t>(g.cycles, 20);  // doubling, saturated
             const std::uint64_t r = settings.recycle_iterations;
-            g.exhausted_left = r > (std::numeric_limits<std::uint64_t>::max() >> k) ? r : (r << k);
+            const std::uint64_t most = std::numeric_limits<std::uint64_t>::max();
+            g.exhausted_left = r > (most >> k) ? most : (r << k);
           } else if (g.exhausted_left > 0) {
             --g.exhausted_left;
           } else {
