@@ -98,12 +98,12 @@ struct Grown {
   Tree tree;
   Rng rng{1};
 };
-const Grown& grown(const Layout& l, int layout, std::size_t n) {
+const Grown& grown(int layout, std::size_t n) {
   static std::map<std::pair<int, std::size_t>, std::unique_ptr<Grown>> cache;
   auto& g = cache[{layout, n}];
   if (!g) {
     g = std::make_unique<Grown>();
-    grow(l, n, g->rng, g->tree);
+    grow(make_layout(layout), n, g->rng, g->tree);
   }
   return *g;
 }
@@ -112,7 +112,7 @@ template <class NN>
 void query_bench(benchmark::State& state, NN nn, int layout, bool node_queries) {
   const Layout l = make_layout(layout);
   const auto n = static_cast<std::size_t>(state.range(0));
-  const Grown& g = grown(l, layout, n);
+  const Grown& g = grown(layout, n);
   Rng rng = g.rng;
   const Tree& tree = g.tree;
   for (NodeIndex i = 0; i < tree.size(); ++i) nn.insert(tree, i);
@@ -143,7 +143,7 @@ void query_bench(benchmark::State& state, NN nn, int layout, bool node_queries) 
 void BM_KdTreeInsert(benchmark::State& state, int layout) {
   const Layout l = make_layout(layout);
   const auto n = static_cast<std::size_t>(state.range(0));
-  const Tree& tree = grown(l, layout, n).tree;
+  const Tree& tree = grown(layout, n).tree;
   agp::KdTreeNearest<JointMetric> kd(l.metric);
   for (auto _ : state) {
     kd.clear();
