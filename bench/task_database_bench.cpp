@@ -4,13 +4,15 @@
 //   BM_Pick/<robot>/<dataset>/<tasks>   one query of TaskIndex::pick (default comparison settings)
 //   BM_PickLinear/...                   the reference linear scan (pick_example_linear)
 //   BM_PickAgp/<robot>/<dataset>/<tasks>/<scene>  what AgpPlanner's line 1 runs per query with a
-//                                       scene's settings: pick() without the query's obstacles
-//                                       (the lower bound), then, when that finds a task,
+//                                       scene's settings: pick_any() without the query's
+//                                       obstacles (the lower bound), then, when that finds a task,
 //                                       pick_nearest() of the scene's examples with them;
 //                                       scene 0: thesis_c (max_distance 8, h2 1, 6 examples),
 //                                       1: thesis_d (max_distance 16, 6 examples), 2: thesis_b
 //                                       (max_distance 16, 3 examples). The query's obstacles
-//                                       come precomputed, as in BM_Pick.
+//                                       come precomputed, as in BM_Pick. Counters:
+//                                       scanned_any = pick_any()'s scanned, the others
+//                                       pick_nearest()'s.
 //   BM_Insert/<durable>                 one insert into an SQLite file (one transaction, WAL)
 //   BM_Open/<tasks>                     opening a file database and loading it into memory
 //
@@ -230,13 +232,20 @@ void BM_PickAgp(benchmark::State& state) {
   std::vector<ExampleMatch> picked;
   picked.reserve(examples_wanted);
   std::size_t i = 0, queries = 0, examples = 0, found = 0;
+  double scanned_any = 0, scanned = 0, evaluated = 0, nodes = 0;
   for (auto _ : state) {
     const TaskRecord& q = f.queries[i++ % f.queries.size()];
-    const ExampleMatch bound = f.index->pick(q.init(), q.goal(), LocalObstacles{}, settings);
+    const ExampleMatch bound = f.index->pick_any(q.init(), q.goal(), LocalObstacles{}, settings);
+    scanned_any += static_cast<double>(bound.scanned);
     picked.clear();
     if (bound.found()) {
       f.index->pick_nearest(q.init(), q.goal(), q.obstacles, settings, examples_wanted, picked);
       ++found;
+      if (!picked.empty()) {
+        scanned += static_cast<double>(picked.front().scanned);
+        evaluated += static_cast<double>(picked.front().evaluated);
+        nodes += static_cast<double>(picked.front().visited_nodes);
+      }
     }
     benchmark::DoNotOptimize(picked.data());
     examples += picked.size();
@@ -246,6 +255,10 @@ void BM_PickAgp(benchmark::State& state) {
   state.SetLabel(std::string(kRobot[robot_id]) + "/" + kDataset[dataset] + kScene[scene]);
   state.counters["examples"] = static_cast<double>(examples) / static_cast<double>(queries);
   state.counters["found"] = static_cast<double>(found) / static_cast<double>(queries);
+  state.counters["scanned_any"] = scanned_any / static_cast<double>(queries);
+  state.counters["scanned"] = scanned / static_cast<double>(queries);
+  state.counters["evaluated"] = evaluated / static_cast<double>(queries);
+  state.counters["nodes"] = nodes / static_cast<double>(queries);
 }
 
 void pick_args(benchmark::internal::Benchmark* b) {

@@ -230,8 +230,10 @@ void TaskIndex::reset_index() {
   wide_.clear();
   wide_h_.clear();
   point_h_.clear();
-  leaf_obstacle_f_.clear();
-  leaf_obstacle_count_.clear();
+  for (int frame = 0; frame < 2; ++frame) {
+    leaf_obstacle_f_[frame].clear();
+    leaf_obstacle_count_[frame].clear();
+  }
   leaf_scale_ = 1.0;
   half_slack_ = 0.0;
   max_abs_ = 0.0;
@@ -293,24 +295,27 @@ void TaskIndex::rebuild() {
         block[k * len + i] = task_index_detail::to_half(static_cast<float>(x));
       }
   }
-  // Each leaf's init-frame obstacles, laid out as its block (task_index_detail::LeafObstacles).
+  // Each leaf's obstacles per frame, laid out as its block (task_index_detail::LeafObstacles).
   constexpr std::size_t kSlots = task_index_detail::kLeafObstacleSlots;
-  leaf_obstacle_f_.assign(static_cast<std::size_t>(n) * 3 * kSlots,
-                          std::numeric_limits<float>::infinity());
-  leaf_obstacle_count_.assign(n, 0);
-  for (const Node& node : nodes_) {
-    if (node.left >= 0) continue;
-    const std::size_t len = node.end - node.begin;
-    float* block = leaf_obstacle_f_.data() + static_cast<std::size_t>(node.begin) * 3 * kSlots;
-    for (std::size_t i = 0; i < len; ++i) {
-      const std::vector<LocalObstacle>& list = records_[tree_.task[node.begin + i]].obstacles.init;
-      leaf_obstacle_count_[node.begin + i] =
-          static_cast<std::uint8_t>(std::min<std::size_t>(list.size(), 255));
-      if (list.size() > kSlots) continue;  // no bound of its own
-      for (std::size_t slot = 0; slot < list.size(); ++slot)
-        for (std::size_t k = 0; k < 3; ++k)
-          block[(k * kSlots + slot) * len + i] =
-              static_cast<float>(list[slot].p_FO[static_cast<Eigen::Index>(k)]);
+  for (int frame = 0; frame < 2; ++frame) {
+    std::vector<float>& xyz = leaf_obstacle_f_[frame];
+    std::vector<std::uint8_t>& count = leaf_obstacle_count_[frame];
+    xyz.assign(static_cast<std::size_t>(n) * 3 * kSlots, std::numeric_limits<float>::infinity());
+    count.assign(n, 0);
+    for (const Node& node : nodes_) {
+      if (node.left >= 0) continue;
+      const std::size_t len = node.end - node.begin;
+      float* block = xyz.data() + static_cast<std::size_t>(node.begin) * 3 * kSlots;
+      for (std::size_t i = 0; i < len; ++i) {
+        const LocalObstacles& o = records_[tree_.task[node.begin + i]].obstacles;
+        const std::vector<LocalObstacle>& list = frame == 0 ? o.init : o.goal;
+        count[node.begin + i] = static_cast<std::uint8_t>(std::min<std::size_t>(list.size(), 255));
+        if (list.size() > kSlots) continue;  // no bound of its own
+        for (std::size_t slot = 0; slot < list.size(); ++slot)
+          for (std::size_t k = 0; k < 3; ++k)
+            block[(k * kSlots + slot) * len + i] =
+                static_cast<float>(list[slot].p_FO[static_cast<Eigen::Index>(k)]);
+      }
     }
   }
   // The search's tree, then the binary one is no longer needed.
@@ -347,6 +352,8 @@ struct TaskIndex::Nearest {
   // What a task's total must not exceed to enter: the threshold (max_distance) until k answers
   // are found, then the k-th best. Nodes and tasks are pruned against it.
   double worst = 0.0;
+  bool any = false;   // pick_any(): stop at the first answer
+  bool done = false;  // any, and it is found
   std::size_t scanned = 0, evaluated = 0, visited_nodes = 0;
   double bound() const { return worst; }
 };
@@ -613,6 +620,7 @@ void TaskIndex::scan(const Slots& slots, std::size_t slot, const Query& q, Neare
   best.match[pos].distance = d;
   best.count = std::min(best.count + 1, best.k);
   if (best.count == best.k) best.worst = best.match[best.k - 1].distance.total;
+  best.done = best.any;
 }
 
 // The tasks of one leaf: the configuration bound for all of them in float, coordinate by
@@ -642,21 +650,26 @@ void TaskIndex::scan_leaf(std::uint32_t begin, std::uint32_t end, double obstacl
                                   s.missing_obstacle_cost,
                                   q.obstacle_rslack,
                                   q.obstacle_slack,
-                                  q.inv_h1_rslack};
+                                  q.inv_h1_rslack,
+                                  q.obstacles_f + 3 * q.num_init,
+                                  q.num_goal};
   constexpr std::size_t kSlots = task_index_detail::kLeafObstacleSlots;
-  const float* obstacle_block =
-      leaf_obstacle_f_.data() + static_cast<std::size_t>(begin) * 3 * kSlots;
+  const float* obstacle_block[2];
+  for (int frame = 0; frame < 2; ++frame)
+    obstacle_block[frame] =
+        leaf_obstacle_f_[frame].data() + static_cast<std::size_t>(begin) * 3 * kSlots;
   std::uint32_t index[kMaxLeafChunk];
   double bound[kMaxLeafChunk];
-  for (std::uint32_t c = begin; c < end; c += kMaxLeafChunk) {
+  for (std::uint32_t c = begin; c < end && !best.done; c += kMaxLeafChunk) {
     const std::uint32_t len = std::min<std::uint32_t>(kMaxLeafChunk, end - c);
     lq.limit = best.bound();
-    const task_index_detail::LeafObstacles obstacles{obstacle_block + (c - begin),
-                                                     leaf_obstacle_count_.data() + c};
+    const task_index_detail::LeafObstacles obstacles{
+        obstacle_block[0] + (c - begin), leaf_obstacle_count_[0].data() + c,
+        obstacle_block[1] + (c - begin), leaf_obstacle_count_[1].data() + c};
     const std::size_t count = task_index_detail::leaf_candidates(leaf_isa_, lq, block + (c - begin),
                                                                  &obstacles, n, len, index, bound);
     best.scanned += len;
-    for (std::size_t i = 0; i < count; ++i) {
+    for (std::size_t i = 0; i < count && !best.done; ++i) {
       // The leaf's obstacle bound holds for each of its tasks: most are pruned without reading
       // their obstacles (a cache miss each).
       if ((bound[i] + obstacle_bound) * (1.0 - kBoundRelativeSlack) > best.bound()) continue;
@@ -686,9 +699,17 @@ void TaskIndex::pick_nearest(ConfigView c_init, ConfigView c_goal, const LocalOb
   out.resize(search(c_init, c_goal, obstacles, settings, out.size(), out.data()));
 }
 
+ExampleMatch TaskIndex::pick_any(ConfigView c_init, ConfigView c_goal,
+                                 const LocalObstacles& obstacles,
+                                 const TaskComparisonSettings& settings) const {
+  ExampleMatch some;
+  search(c_init, c_goal, obstacles, settings, 1, &some, /*any=*/true);
+  return some;
+}
+
 std::size_t TaskIndex::search(ConfigView c_init, ConfigView c_goal, const LocalObstacles& obstacles,
                               const TaskComparisonSettings& settings, std::size_t k,
-                              ExampleMatch* out) const {
+                              ExampleMatch* out, bool any) const {
   settings.validate();
   AGP_DEMAND(static_cast<int>(c_init.size()) == nq_,
              "task query: c_init has " << c_init.size() << " values, the space has nq = " << nq_);
@@ -704,7 +725,7 @@ std::size_t TaskIndex::search(ConfigView c_init, ConfigView c_goal, const LocalO
       AGP_DEMAND(o.p_FO.allFinite(), "task query: obstacle '" << o.name << "' is at ("
                                                               << o.p_FO.transpose()
                                                               << "), not finite");
-  Nearest best{out, k, 0, settings.max_distance};
+  Nearest best{out, k, 0, settings.max_distance, any};
   if (!records_.empty()) {
     // Query workspace: embedding (2m), then the obstacles flat (3 per obstacle).
     const std::size_t dim = 2 * static_cast<std::size_t>(m_);
@@ -763,9 +784,9 @@ std::size_t TaskIndex::search(ConfigView c_init, ConfigView c_goal, const LocalO
                                                {obstacles.init.size(), obstacles.goal.size()}}};
 
     // Unindexed tasks first (the most recent ones), then the tree.
-    for (std::size_t i = 0; i < tail_.size(); ++i)
+    for (std::size_t i = 0; i < tail_.size() && !best.done; ++i)
       scan(tail_, i, q, best, std::numeric_limits<double>::quiet_NaN());
-    if (!wide_.empty()) {
+    if (!wide_.empty() && !best.done) {
       // Depth first, the lanes of smaller bound first, from a stack of the nodes and leaves
       // still to open. The answer does not depend on the order: every prune compares a lower
       // bound with the k-th best so far, strictly, so a task tying it is still scanned.
@@ -782,7 +803,7 @@ std::size_t TaskIndex::search(ConfigView c_init, ConfigView c_goal, const LocalO
       std::size_t top = 0;
       stack[top++] = Entry{-std::numeric_limits<double>::infinity(), 0.0, 0, 0, 0};
       double config[kWide], obstacle[kWide];
-      while (top > 0) {
+      while (top > 0 && !best.done) {
         const Entry e = stack[--top];
         if (e.bound > best.bound()) continue;
         ++best.visited_nodes;

@@ -141,15 +141,23 @@ float reject_above(const LeafQuery& q) {
                                     : f;
 }
 
+// A task's configuration bound, in double, from its float squared gaps.
+[[gnu::always_inline]] inline double config_bound(const LeafQuery& q, float g_init, float g_goal) {
+  return q.h1 * ((std::sqrt(static_cast<double>(g_init)) + std::sqrt(static_cast<double>(g_goal))) *
+                     q.one_minus_rslack -
+                 q.two_slack);
+}
+// Whether it passes with `obstacle`, a lower bound of its obstacle part.
+[[gnu::always_inline]] inline bool config_passes(const LeafQuery& q, float g_init, float g_goal,
+                                                 double obstacle) {
+  return !((config_bound(q, g_init, g_goal) + obstacle) * (1.0 - kBoundRelativeSlack) > q.limit);
+}
 // The exact test, in double, of a task the float root did not reject (`obstacle`: a lower
 // bound of its obstacle part, at least the leaf's).
 [[gnu::always_inline]] inline void consider(const LeafQuery& q, std::size_t t, float g_init,
                                             float g_goal, double obstacle, std::uint32_t* index,
                                             double* bound, std::size_t& count) {
-  const double b =
-      q.h1 * ((std::sqrt(static_cast<double>(g_init)) + std::sqrt(static_cast<double>(g_goal))) *
-                  q.one_minus_rslack -
-              q.two_slack);
+  const double b = config_bound(q, g_init, g_goal);
   if ((b + obstacle) * (1.0 - kBoundRelativeSlack) > q.limit) return;
   index[count] = static_cast<std::uint32_t>(t);
   bound[count] = b;
@@ -225,11 +233,12 @@ template <bool kPoints, class E>
   }
 }
 
-// A task's own init-frame obstacle bound (h2 times a lower bound of obstacle_term over that
-// frame, slackened as a node's), or 0 when it has more obstacles there than slots.
-[[gnu::always_inline]] inline double own_obstacle_bound(const LeafQuery& q, std::uint8_t count,
-                                                        float root_sum) {
-  const auto n = static_cast<double>(q.num_init);
+// A task's own obstacle bound in one frame with `num` query obstacles (h2 times a lower bound
+// of obstacle_term over that frame, slackened as a node's), or 0 when it has more obstacles
+// there than slots.
+[[gnu::always_inline]] inline double own_obstacle_bound(const LeafQuery& q, std::size_t num,
+                                                        std::uint8_t count, float root_sum) {
+  const auto n = static_cast<double>(num);
   if (count == 0) return q.h2 * q.missing_cost * n;
   if (count > kLeafObstacleSlots) return 0.0;
   return q.h2 * (static_cast<double>(root_sum) * (1.0 - q.obstacle_rslack) - q.obstacle_slack * n);
@@ -290,18 +299,52 @@ struct Scan {
   }
   unsigned keep = passing(gap2, s.reject, from);
   if (keep == 0) return;
-  F8 own = {};
-  const bool with_own = s.obstacles != nullptr && s.q.num_init > 0 && s.q.h2 > 0.0;
-  if (with_own) {
+  // The tasks' own bounds, per frame: the sum of the frames' is a lower bound of the whole
+  // obstacle part (each frame's term is >= 0, so each frame's bound is taken at least 0),
+  // which the leaf's bound (boxes over its tasks) rarely matches when obstacles move from task
+  // to task. The goal frame's only for a group some lane of which passes the init frame's.
+  const bool usable = s.obstacles != nullptr && s.q.h2 > 0.0;
+  const bool own_init = usable && s.q.num_init > 0;
+  const bool own_goal = usable && s.obstacles->goal_xyz != nullptr && s.q.num_goal > 0;
+  if (!own_init && !own_goal) {
+    for (; keep != 0; keep &= keep - 1) {
+      const auto i = static_cast<std::size_t>(__builtin_ctz(keep));
+      consider(s.q, base + i, gap2[0][i], gap2[1][i], s.q.obstacle_bound, s.index, s.bound,
+               s.count);
+    }
+    return;
+  }
+  double mine[kGroup] = {};
+  if (own_init) {
+    F8 own;
     const float* xyz = s.obstacles->xyz + base;
     closest_box_roots<true>(s.q.init_obstacles, s.q.num_init, xyz, xyz, s.stride, own);
+    unsigned still = 0;
+    for (unsigned left = keep; left != 0; left &= left - 1) {
+      const auto i = static_cast<std::size_t>(__builtin_ctz(left));
+      mine[i] = std::max(
+          0.0, own_obstacle_bound(s.q, s.q.num_init, s.obstacles->count[base + i], own[i]));
+      still |= static_cast<unsigned>(config_passes(s.q, gap2[0][i], gap2[1][i],
+                                                   std::max(s.q.obstacle_bound, mine[i])))
+               << i;
+    }
+    keep = still;
+    if (keep == 0) return;
+  }
+  if (own_goal) {
+    F8 own;
+    const float* xyz = s.obstacles->goal_xyz + base;
+    closest_box_roots<true>(s.q.goal_obstacles, s.q.num_goal, xyz, xyz, s.stride, own);
+    for (unsigned left = keep; left != 0; left &= left - 1) {
+      const auto i = static_cast<std::size_t>(__builtin_ctz(left));
+      mine[i] += std::max(
+          0.0, own_obstacle_bound(s.q, s.q.num_goal, s.obstacles->goal_count[base + i], own[i]));
+    }
   }
   for (; keep != 0; keep &= keep - 1) {
     const auto i = static_cast<std::size_t>(__builtin_ctz(keep));
-    double obstacle = s.q.obstacle_bound;
-    if (with_own)
-      obstacle = std::max(obstacle, own_obstacle_bound(s.q, s.obstacles->count[base + i], own[i]));
-    consider(s.q, base + i, gap2[0][i], gap2[1][i], obstacle, s.index, s.bound, s.count);
+    consider(s.q, base + i, gap2[0][i], gap2[1][i], std::max(s.q.obstacle_bound, mine[i]), s.index,
+             s.bound, s.count);
   }
 }
 

@@ -126,6 +126,8 @@ struct ArmFixture : ::testing::Test {
 
 using TaskIndexTest = ArmFixture;
 
+const LocalObstacles kNoObstacles;
+
 TEST_F(TaskIndexTest, AnswersExactlyAsTheLinearScan) {
   // Clustered tasks (as a scenario makes them: a few start regions, goals around shelves) plus
   // uniform ones; queries near clusters and uniform; several thresholds and weights.
@@ -177,6 +179,20 @@ TEST_F(TaskIndexTest, AnswersExactlyAsTheLinearScan) {
       if (m.found()) {
         EXPECT_TRUE(bound.found()) << "query " << q;
         EXPECT_LE(bound.distance.total, m.distance.total) << "query " << q;
+      }
+      // pick_any (that first stage): found exactly when pick finds, some task within the
+      // threshold at its true distance, no closer than pick's; it stops early, never later.
+      for (const LocalObstacles* o : {&obs, &kNoObstacles}) {
+        const ExampleMatch closest = o == &obs ? m : bound;
+        const ExampleMatch some = index.pick_any(i, g, *o, s);
+        ASSERT_EQ(some.found(), closest.found()) << "query " << q;
+        EXPECT_LE(some.scanned, closest.scanned) << "query " << q;
+        if (!some.found()) continue;
+        const TaskRecord& t = tasks[static_cast<std::size_t>(some.index)];
+        EXPECT_EQ(some.id, t.id);
+        EXPECT_EQ(some.distance.total, task_distance(space, i, g, *o, t, s).total) << "query " << q;
+        EXPECT_LE(some.distance.total, s.max_distance) << "query " << q;
+        EXPECT_GE(some.distance.total, closest.distance.total) << "query " << q;
       }
       // The k closest in one search are the successive linear picks, each leaving out the
       // answers before it (AgpPlanner's further examples).
@@ -483,11 +499,12 @@ TEST_F(TaskIndexTest, LeafScanKeepsEveryTaskTheExactTestKeeps) {
 }
 
 TEST_F(TaskIndexTest, LeafScanOwnObstacleBoundsNeverDropWhatTheExactTestKeeps) {
-  // With the tasks' init-frame obstacles, the leaf scan also tests each task's own float
-  // bound of h2 obstacle_term over that frame. Reference, in double: a task whose
-  // (b + max(leaf bound, h2 obstacle_term_flat(init frame))) (1 - slack) <= limit must be
-  // kept (b: its configuration bound from a scan with an infinite limit); every task kept
-  // passes the configuration test alone; and the own bounds do reject some tasks.
+  // With the tasks' obstacles, the leaf scan also tests each task's own float bound of h2
+  // obstacle_term over its frames (the init frame, or both). Reference, in double: a task whose
+  // (b + max(leaf bound, h2 (sum over those frames of obstacle_term_flat))) (1 - slack) <= limit
+  // must be kept (b: its configuration bound from a scan with an infinite limit); every task
+  // kept passes the configuration test alone; the own bounds do reject some tasks, and with
+  // the goal frame's some that the init frame's alone keeps at the same limit.
   using task_index_detail::kLeafObstacleSlots;
   using task_index_detail::LeafScanIsa;
   Rng rng(17);
@@ -495,33 +512,41 @@ TEST_F(TaskIndexTest, LeafScanOwnObstacleBoundsNeverDropWhatTheExactTestKeeps) {
   std::vector<std::uint16_t> block;
   std::vector<float> z;
   random_leaf(rng, m, len, 1.0, block, z);
-  // Each task: 0 to 5 init-frame obstacles (5: more than the slots, no bound of its own).
-  std::vector<std::vector<double>> task_xyz(len);
-  std::vector<float> xyz(3 * kLeafObstacleSlots * len, std::numeric_limits<float>::infinity());
-  std::vector<std::uint8_t> count(len);
-  for (std::size_t t = 0; t < len; ++t) {
-    count[t] = static_cast<std::uint8_t>(rng.uniform_index(6));
-    for (std::size_t o = 0; o < count[t]; ++o)
-      for (std::size_t k = 0; k < 3; ++k) {
-        const double x = rng.uniform(-0.5, 0.5);
-        task_xyz[t].push_back(x);
-        if (count[t] <= kLeafObstacleSlots)
-          xyz[(k * kLeafObstacleSlots + o) * len + t] = static_cast<float>(x);
-      }
+  // Each task, per frame: 0 to 5 obstacles (5: more than the slots, no bound of its own).
+  std::vector<std::vector<double>> task_xyz[2];
+  std::vector<float> xyz[2];
+  std::vector<std::uint8_t> count[2];
+  for (int frame = 0; frame < 2; ++frame) {
+    task_xyz[frame].resize(len);
+    xyz[frame].assign(3 * kLeafObstacleSlots * len, std::numeric_limits<float>::infinity());
+    count[frame].resize(len);
+    for (std::size_t t = 0; t < len; ++t) {
+      count[frame][t] = static_cast<std::uint8_t>(rng.uniform_index(6));
+      for (std::size_t o = 0; o < count[frame][t]; ++o)
+        for (std::size_t k = 0; k < 3; ++k) {
+          const double x = rng.uniform(-0.5, 0.5);
+          task_xyz[frame][t].push_back(x);
+          if (count[frame][t] <= kLeafObstacleSlots)
+            xyz[frame][(k * kLeafObstacleSlots + o) * len + t] = static_cast<float>(x);
+        }
+    }
   }
+  // The query: 3 obstacles in the init frame, 2 in the goal frame.
   std::vector<double> query_xyz;
   std::vector<float> query_f;
-  for (int i = 0; i < 9; ++i) {
+  for (int i = 0; i < 15; ++i) {
     query_xyz.push_back(rng.uniform(-0.5, 0.5));
     query_f.push_back(static_cast<float>(query_xyz.back()));
   }
+  const std::size_t num_init = 3, num_goal = 2;
   const double h2 = 4.0, missing = 0.5, leaf_bound = 0.3;
-  const double rslack = (3 + 8) * 0x1p-22 + 1e-6, slack = std::sqrt(3.0) * 0.5 * 0x1p-21 + 1e-9;
+  const double rslack = (5 + 8) * 0x1p-22 + 1e-6, slack = std::sqrt(3.0) * 0.5 * 0x1p-21 + 1e-9;
   task_index_detail::LeafQuery lq{z.data(),   plain, balls,      m,      1.0,
                                   1.0 - 1e-6, 1e-7,  leaf_bound, 0.0,    query_f.data(),
-                                  3,          h2,    missing,    rslack, slack};
-  const task_index_detail::LeafObstacles obstacles{xyz.data(), count.data()};
-  std::size_t own_rejections = 0, kept_checked = 0;
+                                  num_init,   h2,    missing,    rslack, slack};
+  lq.goal_obstacles = query_f.data() + 3 * num_init;
+  lq.num_goal = num_goal;
+  std::size_t own_rejections = 0, kept_checked = 0, goal_rejections = 0;
   for (LeafScanIsa isa : {LeafScanIsa::kBase, LeafScanIsa::kAvx2}) {
     if (!task_index_detail::leaf_scan_isa_available(isa)) continue;
     std::uint32_t all_index[64], index[64], config_index[64];
@@ -530,39 +555,59 @@ TEST_F(TaskIndexTest, LeafScanOwnObstacleBoundsNeverDropWhatTheExactTestKeeps) {
     ASSERT_EQ(task_index_detail::leaf_candidates(isa, lq, block.data(), nullptr, len, len,
                                                  all_index, all_bound),
               len);
-    std::vector<double> exact(len);
-    for (std::size_t t = 0; t < len; ++t)
-      exact[t] =
-          (all_bound[t] +
-           std::max(leaf_bound, h2 * obstacle_term_flat(query_xyz.data(), 3, task_xyz[t].data(),
-                                                        task_xyz[t].size() / 3, missing))) *
-          (1.0 - task_index_detail::kBoundRelativeSlack);
-    for (std::size_t pick = 0; pick < len; ++pick) {
-      lq.limit = exact[pick];
-      const std::size_t n = task_index_detail::leaf_candidates(isa, lq, block.data(), &obstacles,
-                                                               len, len, index, bound);
-      const std::size_t n_config = task_index_detail::leaf_candidates(
-          isa, lq, block.data(), nullptr, len, len, config_index, config_bound);
-      std::vector<bool> kept(len, false), config_kept(len, false);
-      for (std::size_t i = 0; i < n; ++i) {
-        kept[index[i]] = true;
-        EXPECT_EQ(bound[i], all_bound[index[i]]);
+    for (int frames = 1; frames <= 2; ++frames) {
+      task_index_detail::LeafObstacles obstacles{xyz[0].data(), count[0].data()};
+      if (frames == 2) {
+        obstacles.goal_xyz = xyz[1].data();
+        obstacles.goal_count = count[1].data();
       }
-      for (std::size_t i = 0; i < n_config; ++i) config_kept[config_index[i]] = true;
+      std::vector<double> exact(len);
       for (std::size_t t = 0; t < len; ++t) {
-        if (exact[t] <= lq.limit) {
-          EXPECT_TRUE(kept[t]) << "task " << t << " dropped at the limit of task " << pick;
-          ++kept_checked;
+        double term = obstacle_term_flat(query_xyz.data(), num_init, task_xyz[0][t].data(),
+                                         task_xyz[0][t].size() / 3, missing);
+        if (frames == 2)
+          term += obstacle_term_flat(query_xyz.data() + 3 * num_init, num_goal,
+                                     task_xyz[1][t].data(), task_xyz[1][t].size() / 3, missing);
+        exact[t] = (all_bound[t] + std::max(leaf_bound, h2 * term)) *
+                   (1.0 - task_index_detail::kBoundRelativeSlack);
+      }
+      for (std::size_t pick = 0; pick < len; ++pick) {
+        lq.limit = exact[pick];
+        const std::size_t n = task_index_detail::leaf_candidates(isa, lq, block.data(), &obstacles,
+                                                                 len, len, index, bound);
+        const std::size_t n_config = task_index_detail::leaf_candidates(
+            isa, lq, block.data(), nullptr, len, len, config_index, config_bound);
+        // The init frame's bound alone, at the same limit: keeps at least as many.
+        const task_index_detail::LeafObstacles init_only{xyz[0].data(), count[0].data()};
+        std::uint32_t init_index[64];
+        double init_bound[64];
+        const std::size_t n_init = task_index_detail::leaf_candidates(
+            isa, lq, block.data(), &init_only, len, len, init_index, init_bound);
+        std::vector<bool> kept(len, false), config_kept(len, false);
+        for (std::size_t i = 0; i < n; ++i) {
+          kept[index[i]] = true;
+          EXPECT_EQ(bound[i], all_bound[index[i]]);
         }
-        if (kept[t]) {
-          EXPECT_TRUE(config_kept[t]) << "task " << t;
+        EXPECT_LE(n, n_init);
+        if (frames == 2) goal_rejections += n_init - n;
+        for (std::size_t i = 0; i < n_config; ++i) config_kept[config_index[i]] = true;
+        for (std::size_t t = 0; t < len; ++t) {
+          if (exact[t] <= lq.limit) {
+            EXPECT_TRUE(kept[t]) << "task " << t << " dropped at the limit of task " << pick << " ("
+                                 << frames << " frames)";
+            ++kept_checked;
+          }
+          if (kept[t]) {
+            EXPECT_TRUE(config_kept[t]) << "task " << t;
+          }
+          own_rejections += config_kept[t] && !kept[t];
         }
-        own_rejections += config_kept[t] && !kept[t];
       }
     }
   }
-  EXPECT_GT(kept_checked, 100u);
+  EXPECT_GT(kept_checked, 200u);
   EXPECT_GT(own_rejections, 100u);
+  EXPECT_GT(goal_rejections, 100u);
 }
 
 TEST_F(TaskIndexTest, SmallTreesAnswerAsTheLinearScan) {

@@ -200,12 +200,13 @@ AgpResult AgpPlanner::plan(C& checker, const Environment& environment, ConfigVie
   picked_.clear();
 
   // Line 1: DBPICKTASK. A query the planner will refuse (wrong size, not finite) skips it.
-  // In two stages: with no query obstacles the obstacle term is 0, so a first pick gives a lower
-  // bound of every distance; when no stored task is within max_distance even then, none is, and
-  // the relevant obstacles (two forward kinematics and every obstacle's transform) are not
-  // computed (a task that is stored computes them at line 4). Same answer as one pick; this is
-  // what keeps a database that never matches (unstructured tasks) next to free. The second
-  // stage takes the max_examples closest in one search (TaskIndex::pick_nearest).
+  // In two stages: with no query obstacles the obstacle term is 0, a lower bound of every
+  // distance; when no stored task is within max_distance even then (TaskIndex::pick_any, which
+  // stops at the first it meets), none is, and the relevant obstacles (two forward kinematics
+  // and every obstacle's transform) are not computed (a task that is stored computes them at
+  // line 4). Same answer as one pick; this is what keeps a database that never matches
+  // (unstructured tasks) next to free. The second stage takes the max_examples closest in one
+  // search (TaskIndex::pick_nearest).
   LocalObstacles obstacles;
   bool have_obstacles = false;
   const auto compute_obstacles = [&] {
@@ -216,7 +217,7 @@ AgpResult AgpPlanner::plan(C& checker, const Environment& environment, ConfigVie
   const bool usable = query_usable(start, goal);
   if (usable) {
     const auto t0 = Clock::now();
-    result.example = database_.pick(start, goal, LocalObstacles{}, settings_.comparison);
+    result.example = database_.pick_any(start, goal, LocalObstacles{}, settings_.comparison);
     if (result.example.found()) {
       compute_obstacles();
       database_.pick_nearest(start, goal, obstacles, settings_.comparison, settings_.max_examples,

@@ -70,23 +70,29 @@ struct LeafQuery {
   double h1, one_minus_rslack, two_slack;
   double obstacle_bound;  // of every task of the leaf
   double limit;           // a task passes unless (bound + obstacle_bound)(1 - rel. slack) > limit
-  // For the tasks' own init-frame obstacle bounds (leaf_candidates' `obstacles`): the query's
-  // init-frame obstacles as floats (xyz), their number, h2, the missing-obstacle cost, and the
-  // float slacks of an obstacle bound (relative, and absolute per query obstacle).
+  // For the tasks' own obstacle bounds (leaf_candidates' `obstacles`): the query's init-frame
+  // obstacles as floats (xyz), their number, h2, the missing-obstacle cost, and the float
+  // slacks of an obstacle bound (relative, and absolute per query obstacle; the relative one
+  // holds for a frame of up to every query obstacle).
   const float* init_obstacles;
   std::size_t num_init;
   double h2, missing_cost, obstacle_rslack, obstacle_slack;
   // 1 / (h1 one_minus_rslack) when the caller has it (0: the scan divides, once per call).
   double inv_h1_rslack = 0.0;
+  // The query's goal-frame obstacles, as init_obstacles (with LeafObstacles::goal_xyz).
+  const float* goal_obstacles = nullptr;
+  std::size_t num_goal = 0;
 };
-// A leaf block's init-frame obstacles, laid out as its embedding: axis k of slot s of task t at
-// xyz[(kLeafObstacleSlots k + s) stride + t] (axis-major, as a node's boxes; unused slots +inf),
-// and each task's number of obstacles there (beyond kLeafObstacleSlots the task gets no bound
-// of its own).
+// A leaf block's obstacles in one frame, laid out as its embedding: axis k of slot s of task t
+// at xyz[(kLeafObstacleSlots k + s) stride + t] (axis-major, as a node's boxes; unused slots
+// +inf), and each task's number of obstacles there (beyond kLeafObstacleSlots the task gets no
+// bound of its own in that frame). The init frame, and optionally the goal frame.
 inline constexpr std::size_t kLeafObstacleSlots = 4;
 struct LeafObstacles {
   const float* xyz;
   const std::uint8_t* count;
+  const float* goal_xyz = nullptr;  // null: the init frame's bound alone
+  const std::uint8_t* goal_count = nullptr;
 };
 
 // IEEE binary16 (half precision), the leaf blocks' storage: to_half rounds to nearest (ties to
@@ -104,8 +110,8 @@ enum class LeafScanIsa : std::uint8_t { kBase, kAvx2 };  // ordered: each implie
 // that pass: writes their t and configuration bound, returns how many. Every ISA returns the
 // same. The caller folds the halves' rounding into two_slack (TaskIndex::scan_leaf).
 // With `obstacles` (may be null) a task that passes on its configuration bound and the leaf's
-// obstacle bound is also tested with its own init-frame obstacle bound (a float lower bound of
-// h2 obstacle_term over that frame): it passes unless
+// obstacle bound is also tested with its own obstacle bound (the sum over its frames in
+// `obstacles` of a float lower bound of h2 obstacle_term over that frame): it passes unless
 // (bound + max(obstacle_bound, its own))(1 - rel. slack) > limit.
 std::size_t leaf_candidates(LeafScanIsa isa, const LeafQuery& q, const std::uint16_t* block,
                             const LeafObstacles* obstacles, std::size_t stride, std::size_t len,
@@ -175,6 +181,13 @@ class TaskIndex {
   void pick_nearest(ConfigView c_init, ConfigView c_goal, const LocalObstacles& obstacles,
                     const TaskComparisonSettings& settings, std::size_t k,
                     std::vector<ExampleMatch>& out) const;
+  // Whether some example has dist(T, T') <= settings.max_distance: the first such task the
+  // search meets (not the closest; not found: index -1, as pick()), with the search's
+  // statistics. found() is pick()'s found(); AgpPlanner's first stage asks only that, and
+  // under a wide threshold nearly every task qualifies, so the search stops at once where a
+  // pick would go on to the closest.
+  ExampleMatch pick_any(ConfigView c_init, ConfigView c_goal, const LocalObstacles& obstacles,
+                        const TaskComparisonSettings& settings) const;
 
  private:
   // The obstacle centres of the tasks under a node in one local frame, covered by up to
@@ -235,9 +248,10 @@ class TaskIndex {
   struct Query;
   struct Nearest;
   // The search of pick() and pick_nearest(): up to k answers into out[0, k), returns how many.
+  // With `any`, it stops at the first answer (pick_any()).
   std::size_t search(ConfigView c_init, ConfigView c_goal, const LocalObstacles& obstacles,
-                     const TaskComparisonSettings& settings, std::size_t k,
-                     ExampleMatch* out) const;
+                     const TaskComparisonSettings& settings, std::size_t k, ExampleMatch* out,
+                     bool any = false) const;
   // Empties the tree, the tail and their derived data (not the records).
   void reset_index();
   void embed(ConfigView q, double* out) const;
@@ -278,10 +292,10 @@ class TaskIndex {
   double leaf_scale_ = 1.0;
   double half_slack_ = 0.0;
   double max_abs_ = 0.0;  // largest |coordinate| of the indexed embeddings
-  // The tasks' init-frame obstacles per leaf block (task_index_detail::LeafObstacles): floats
-  // at 3 kLeafObstacleSlots per slot, counts per slot.
-  std::vector<float> leaf_obstacle_f_;
-  std::vector<std::uint8_t> leaf_obstacle_count_;
+  // The tasks' obstacles per leaf block and frame (task_index_detail::LeafObstacles; [0] init,
+  // [1] goal): floats at 3 kLeafObstacleSlots per slot, counts per slot.
+  std::vector<float> leaf_obstacle_f_[2];
+  std::vector<std::uint8_t> leaf_obstacle_count_[2];
   Slots tail_;                          // tasks [indexed_, size()) in insertion order
   std::vector<Node> nodes_;             // the binary tree, while building
   std::vector<float> node_box_f_;       // 4m per node, while building
@@ -361,6 +375,10 @@ class TaskDatabase {
                     const TaskComparisonSettings& settings, std::size_t k,
                     std::vector<ExampleMatch>& out) const {
     index_.pick_nearest(c_init, c_goal, obstacles, settings, k, out);
+  }
+  ExampleMatch pick_any(ConfigView c_init, ConfigView c_goal, const LocalObstacles& obstacles,
+                        const TaskComparisonSettings& settings) const {
+    return index_.pick_any(c_init, c_goal, obstacles, settings);
   }
 
   const TaskIndex& index() const { return index_; }
