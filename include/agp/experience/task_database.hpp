@@ -18,9 +18,11 @@
 //   Node bounds are computed from float copies of the boxes rounded outwards, slackened for
 //   float rounding; leaves are scanned with a float copy of the embedding (slackened bound,
 //   computed by a kernel built for the baseline and for AVX2, picked at run time, both giving
-//   the same bounds) plus the leaf's obstacle bound, survivors with the exact obstacle term
+//   the same bounds) plus the larger of the leaf's obstacle bound and the task's own (from
+//   float copies of its obstacles in both frames), survivors with the exact obstacle term
 //   (init frame first) and metric. The answer is exactly the one of pick_example_linear
-//   (task_comparison.hpp), whatever the search order, which the tests check.
+//   (task_comparison.hpp), whatever the search order, which the tests check. pick_any() is
+//   the same search stopped at its first answer.
 //
 // TaskDatabase: SQLite persistence (one row per task), schema versioned with application_id
 //   (kApplicationId, "AGP1") and user_version (kSchemaVersion), WAL journal, one transaction
