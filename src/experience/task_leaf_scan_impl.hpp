@@ -147,18 +147,16 @@ float reject_above(const LeafQuery& q) {
                      q.one_minus_rslack -
                  q.two_slack);
 }
-// Whether it passes with `obstacle`, a lower bound of its obstacle part.
-[[gnu::always_inline]] inline bool config_passes(const LeafQuery& q, float g_init, float g_goal,
-                                                 double obstacle) {
-  return !((config_bound(q, g_init, g_goal) + obstacle) * (1.0 - kBoundRelativeSlack) > q.limit);
+// Whether a task of configuration bound b passes with `obstacle`, a lower bound of its obstacle
+// part (at least the leaf's).
+[[gnu::always_inline]] inline bool passes(const LeafQuery& q, double b, double obstacle) {
+  return !((b + obstacle) * (1.0 - kBoundRelativeSlack) > q.limit);
 }
-// The exact test, in double, of a task the float root did not reject (`obstacle`: a lower
-// bound of its obstacle part, at least the leaf's).
-[[gnu::always_inline]] inline void consider(const LeafQuery& q, std::size_t t, float g_init,
-                                            float g_goal, double obstacle, std::uint32_t* index,
-                                            double* bound, std::size_t& count) {
-  const double b = config_bound(q, g_init, g_goal);
-  if ((b + obstacle) * (1.0 - kBoundRelativeSlack) > q.limit) return;
+// The exact test, in double, of a task the float root did not reject: kept with its bound b.
+[[gnu::always_inline]] inline void keep_if_passes(const LeafQuery& q, std::size_t t, double b,
+                                                  double obstacle, std::uint32_t* index,
+                                                  double* bound, std::size_t& count) {
+  if (!passes(q, b, obstacle)) return;
   index[count] = static_cast<std::uint32_t>(t);
   bound[count] = b;
   ++count;
@@ -303,19 +301,13 @@ struct Scan {
   // obstacle part (each frame's term is >= 0, so each frame's bound is taken at least 0),
   // which the leaf's bound (boxes over its tasks) rarely matches when obstacles move from task
   // to task. The goal frame's only for a group some lane of which passes the init frame's.
-  const bool usable = s.obstacles != nullptr && s.q.h2 > 0.0;
-  const bool own_init = usable && s.q.num_init > 0;
-  const bool own_goal = usable && s.obstacles->goal_xyz != nullptr && s.q.num_goal > 0;
-  if (!own_init && !own_goal) {
-    for (; keep != 0; keep &= keep - 1) {
-      const auto i = static_cast<std::size_t>(__builtin_ctz(keep));
-      consider(s.q, base + i, gap2[0][i], gap2[1][i], s.q.obstacle_bound, s.index, s.bound,
-               s.count);
-    }
-    return;
+  double b[kGroup], mine[kGroup] = {};
+  for (unsigned left = keep; left != 0; left &= left - 1) {
+    const auto i = static_cast<std::size_t>(__builtin_ctz(left));
+    b[i] = config_bound(s.q, gap2[0][i], gap2[1][i]);
   }
-  double mine[kGroup] = {};
-  if (own_init) {
+  const bool usable = s.obstacles != nullptr && s.q.h2 > 0.0;
+  if (usable && s.q.num_init > 0) {
     F8 own;
     const float* xyz = s.obstacles->xyz + base;
     closest_box_roots<true>(s.q.init_obstacles, s.q.num_init, xyz, xyz, s.stride, own);
@@ -324,14 +316,12 @@ struct Scan {
       const auto i = static_cast<std::size_t>(__builtin_ctz(left));
       mine[i] = std::max(
           0.0, own_obstacle_bound(s.q, s.q.num_init, s.obstacles->count[base + i], own[i]));
-      still |= static_cast<unsigned>(config_passes(s.q, gap2[0][i], gap2[1][i],
-                                                   std::max(s.q.obstacle_bound, mine[i])))
-               << i;
+      still |= static_cast<unsigned>(passes(s.q, b[i], std::max(s.q.obstacle_bound, mine[i]))) << i;
     }
     keep = still;
     if (keep == 0) return;
   }
-  if (own_goal) {
+  if (usable && s.obstacles->goal_xyz != nullptr && s.q.num_goal > 0) {
     F8 own;
     const float* xyz = s.obstacles->goal_xyz + base;
     closest_box_roots<true>(s.q.goal_obstacles, s.q.num_goal, xyz, xyz, s.stride, own);
@@ -343,8 +333,8 @@ struct Scan {
   }
   for (; keep != 0; keep &= keep - 1) {
     const auto i = static_cast<std::size_t>(__builtin_ctz(keep));
-    consider(s.q, base + i, gap2[0][i], gap2[1][i], std::max(s.q.obstacle_bound, mine[i]), s.index,
-             s.bound, s.count);
+    keep_if_passes(s.q, base + i, b[i], std::max(s.q.obstacle_bound, mine[i]), s.index, s.bound,
+                   s.count);
   }
 }
 
@@ -372,7 +362,8 @@ struct Scan {
       half_gap2(q, block + t0, stride, 0, gap2[0]);
       half_gap2(q, block + t0, stride, 1, gap2[1]);
       if (std::sqrt(gap2[0]) + std::sqrt(gap2[1]) <= s.reject)
-        consider(q, t0, gap2[0], gap2[1], q.obstacle_bound, index, bound, s.count);
+        keep_if_passes(q, t0, config_bound(q, gap2[0], gap2[1]), q.obstacle_bound, index, bound,
+                       s.count);
     }
   }
   return s.count;
