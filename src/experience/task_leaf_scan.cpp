@@ -14,9 +14,13 @@
 // The leaf scan tests 8 tasks at a time in float against a threshold with margins
 // (reject_above) and computes the exact double bound of the old formula only for the few that
 // pass it: the same tasks with the same bounds as the double test of every task, for a tenth
-// of the double arithmetic. A task that passes is then tested with its own float bound of the
-// init frame's obstacle term (the leaf's copy of its obstacles, 8 tasks at a time), which
-// spares most tasks of a moving-obstacle workload the exact obstacle term in double.
+// of the double arithmetic. The tasks that pass are then bounded with their own obstacles (the
+// leaf's copy of them per frame, 8 tasks at a time): first in float, the configuration and
+// obstacle bounds summed and compared with a second threshold with margins
+// (reject_total_above), then, for the few that pass that, in double as the search's bound
+// needs. It spares most tasks of a moving-obstacle workload the exact obstacle term, and most
+// of the tasks of a wide threshold (where nearly every task passes its configuration test) the
+// double arithmetic.
 
 #include <algorithm>
 #include <bit>

@@ -242,13 +242,90 @@ template <bool kPoints, class E>
   return q.h2 * (static_cast<double>(root_sum) * (1.0 - q.obstacle_rslack) - q.obstacle_slack * n);
 }
 
-// The lanes i >= from whose float sum of the two halves' roots of gap2 is at most `reject`.
-[[gnu::always_inline]] inline unsigned passing(const F8 (&gap2)[2], float reject,
-                                               std::size_t from) {
+// The float sum of the two halves' roots of gap2 (an out parameter, as load's).
+[[gnu::always_inline]] inline void root_sum(const F8 (&gap2)[2], F8& sum) {
   F8 root[2] = {gap2[0], gap2[1]};
   sqrt8(root[0]);
   sqrt8(root[1]);
-  return lanes_at_most(root[0] + root[1], reject, from);
+  sum = root[0] + root[1];
+}
+// The lanes i >= from whose float sum of the two halves' roots of gap2 is at most `reject`.
+[[gnu::always_inline]] inline unsigned passing(const F8 (&gap2)[2], float reject,
+                                               std::size_t from) {
+  F8 sum;
+  root_sum(gap2, sum);
+  return lanes_at_most(sum, reject, from);
+}
+
+// Which frames of the tasks' own obstacles the scan bounds (the init frame, the goal frame).
+[[gnu::always_inline]] inline bool own_frame(const LeafQuery& q, const LeafObstacles* obstacles,
+                                             std::size_t frame) {
+  if (obstacles == nullptr || !(q.h2 > 0.0)) return false;
+  return frame == 0 ? q.num_init > 0 : obstacles->goal_xyz != nullptr && q.num_goal > 0;
+}
+
+// The float value of h1 (|g_init| + |g_goal|) + h2 (S_init + S_goal) (S a frame's float sum of
+// roots of closest_box_roots; for a task with no obstacle there the float missing-obstacle
+// cost of the query's, at most the double one; 0 for a frame the scan does not bound or where
+// the task has more obstacles than slots) above which the double test of last_stage surely
+// rejects a task; +inf: no such value is safe to use (the double test alone). Why it is safe:
+// with rho = min(1 - rslack, 1 - obstacle_rslack) and c = h1 two_slack + h2 obstacle_slack n
+// (n the query's obstacles in the frames bounded), the double test's bound b + max(leaf, mine)
+// is at least rho X - c for the X above in exact arithmetic (each own frame's term is taken at
+// least 0, and at least h2 (S (1 - obstacle_rslack) - obstacle_slack n_frame)), so X > X0 =
+// (limit / (1 - rel. slack) + c) / rho means rejection; the float X is within 2^-20 of the
+// exact one, and the margins (1e-4 relative, 1e-9 of the magnitudes) cover that and every
+// double rounding, as reject_above's.
+float reject_total_above(const LeafQuery& q, const LeafObstacles* obstacles) {
+  constexpr float kNever = std::numeric_limits<float>::infinity();
+  if (!q.own_float_test || !(own_frame(q, obstacles, 0) || own_frame(q, obstacles, 1)))
+    return kNever;
+  // Weights a float holds (a float product by them neither overflows for bounded roots nor
+  // turns 0 times infinity into NaN: h1 = 0 drops the configuration term instead).
+  constexpr double kMaxWeight = 1e30;
+  if (!(q.h1 >= 0.0 && q.h1 <= kMaxWeight && q.h2 <= kMaxWeight)) return kNever;
+  const double rho = std::min(q.one_minus_rslack, 1.0 - q.obstacle_rslack);
+  if (!(rho > 0.0)) return kNever;
+  const double n = static_cast<double>((own_frame(q, obstacles, 0) ? q.num_init : 0) +
+                                       (own_frame(q, obstacles, 1) ? q.num_goal : 0));
+  const double c = q.h1 * q.two_slack + q.h2 * q.obstacle_slack * n;
+  const double limit = q.limit / (1.0 - kBoundRelativeSlack);
+  const double x0 = (limit + c) / rho;
+  const double scale = (std::abs(limit) + std::abs(c)) / rho;
+  const double s0 = x0 + 1e-4 * std::abs(x0) + 1e-9 * scale + 1e-30;
+  if (!(s0 < std::numeric_limits<double>::infinity()) || s0 != s0) return kNever;
+  if (s0 <= 0.0) return 0.0f;  // only tasks at X = 0 can pass: the double test decides
+  const double t = s0 * (1.0 + 0x1p-19);
+  const float f = static_cast<float>(t);
+  return static_cast<double>(f) < t ? std::bit_cast<float>(std::bit_cast<std::uint32_t>(f) + 1u)
+                                    : f;
+}
+
+// The float missing-obstacle cost of `num` query obstacles, at most the double one (0 when it is
+// not a float: the double test decides).
+float missing_f(const LeafQuery& q, std::size_t num) {
+  const double cost = q.missing_cost * static_cast<double>(num);
+  if (!(cost > 0.0) || !(cost < 1e30)) return 0.0f;
+  const float f = static_cast<float>(cost);
+  return static_cast<double>(f) > cost ? std::nextafter(f, 0.0f) : f;
+}
+// What the float test of the own bounds needs: computed once per call, when a group first
+// reaches that test (most calls of a query end before, and its divisions would cost more than
+// the whole scan of such a leaf).
+struct TotalTest {
+  float reject = std::numeric_limits<float>::infinity();  // +inf: no such test
+  float h1 = 0.0f, h2 = 0.0f;                             // the weights as floats
+  float missing[2] = {};  // per frame, the missing-obstacle cost of the query's obstacles
+};
+[[gnu::noinline]] TotalTest total_test(const LeafQuery& q, const LeafObstacles* obstacles) {
+  TotalTest t;
+  t.reject = reject_total_above(q, obstacles);
+  if (!(t.reject < std::numeric_limits<float>::infinity())) return t;
+  t.h1 = static_cast<float>(q.h1);
+  t.h2 = static_cast<float>(q.h2);
+  t.missing[0] = missing_f(q, q.num_init);
+  t.missing[1] = missing_f(q, q.num_goal);
+  return t;
 }
 
 struct Scan {
@@ -257,9 +334,12 @@ struct Scan {
   const LeafObstacles* obstacles;
   std::size_t stride;
   float reject;
+  bool frame[2];  // own_frame
   std::uint32_t* index;
   double* bound;
-  std::size_t count;
+  std::size_t count = 0;
+  bool total_known = false;
+  TotalTest total;  // once total_known
 };
 // A group is the 8 tasks from `base`, those from base + from on, tested in two stages: a lane
 // whose sum of roots over the coordinates read so far exceeds the threshold fails (the whole
@@ -286,55 +366,63 @@ struct Scan {
   add_plain_gap2_both(s.q, p, s.stride, gap2);
   return passing(gap2, s.reject, from);
 }
-// The rest of the group's sums, then the exact test of the lanes that pass every stage.
-[[gnu::always_inline]] inline void last_stage(Scan& s, std::size_t base, std::size_t from,
-                                              F8 (&gap2)[2]) {
+// The rest of the group's sums, then the tasks' own obstacle bounds and the exact test of the
+// lanes that pass every stage.
+[[gnu::noinline]] void last_stage(Scan& s, std::size_t base, std::size_t from, F8 (&gap2)[2]) {
   const std::uint16_t* p = s.block + base;
   if (s.q.balls == 0) {
     add_plain_gap2(s.q, p, s.stride, 1, gap2[1]);
   } else {
     add_ball_gap2_both(s.q, p, s.stride, gap2);
   }
-  unsigned keep = passing(gap2, s.reject, from);
+  F8 roots;
+  root_sum(gap2, roots);
+  unsigned keep = lanes_at_most(roots, s.reject, from);
   if (keep == 0) return;
   // The tasks' own bounds, per frame: the sum of the frames' is a lower bound of the whole
   // obstacle part (each frame's term is >= 0, so each frame's bound is taken at least 0),
   // which the leaf's bound (boxes over its tasks) rarely matches when obstacles move from task
-  // to task. The goal frame's only for a group some lane of which passes the init frame's.
-  double b[kGroup], mine[kGroup] = {};
-  for (unsigned left = keep; left != 0; left &= left - 1) {
-    const auto i = static_cast<std::size_t>(__builtin_ctz(left));
-    b[i] = config_bound(s.q, gap2[0][i], gap2[1][i]);
+  // to task. First in float for the whole group, frame by frame (the goal frame only for a
+  // group some lane of which passes with the init frame's); the double bounds, as the test
+  // of keep_if_passes needs them, only for the lanes that pass that.
+  if (!s.total_known && (s.frame[0] || s.frame[1])) {
+    s.total = total_test(s.q, s.obstacles);
+    s.total_known = true;
   }
-  const bool usable = s.obstacles != nullptr && s.q.h2 > 0.0;
-  if (usable && s.q.num_init > 0) {
-    F8 own;
-    const float* xyz = s.obstacles->xyz + base;
-    closest_box_roots<true>(s.q.init_obstacles, s.q.num_init, xyz, xyz, s.stride, own);
-    unsigned still = 0;
-    for (unsigned left = keep; left != 0; left &= left - 1) {
-      const auto i = static_cast<std::size_t>(__builtin_ctz(left));
-      mine[i] = std::max(
-          0.0, own_obstacle_bound(s.q, s.q.num_init, s.obstacles->count[base + i], own[i]));
-      still |= static_cast<unsigned>(passes(s.q, b[i], std::max(s.q.obstacle_bound, mine[i]))) << i;
-    }
-    keep = still;
+  const TotalTest& total = s.total;
+  const bool test = total.reject < std::numeric_limits<float>::infinity();
+  F8 own[2] = {}, x = {};
+  if (test && total.h1 > 0.0f) x = total.h1 * roots;
+  for (std::size_t frame = 0; frame < 2; ++frame) {
+    if (!s.frame[frame]) continue;
+    const float* query = frame == 0 ? s.q.init_obstacles : s.q.goal_obstacles;
+    const std::size_t num = frame == 0 ? s.q.num_init : s.q.num_goal;
+    const float* xyz = (frame == 0 ? s.obstacles->xyz : s.obstacles->goal_xyz) + base;
+    closest_box_roots<true>(query, num, xyz, xyz, s.stride, own[frame]);
+    if (!test) continue;
+    // A task with no obstacle there: the missing-obstacle cost of the query's obstacles, as
+    // own_obstacle_bound; with more than the slots: 0 (the double bound is >= 0). A select,
+    // not a branch per lane: the counts vary from task to task.
+    const std::uint8_t* count = (frame == 0 ? s.obstacles->count : s.obstacles->goal_count) + base;
+    F8 n;
+    for (std::size_t i = 0; i < kGroup; ++i) n[i] = static_cast<float>(count[i]);
+    const F8 zero = {}, missing = zero + total.missing[frame];
+    const F8 term = n <= static_cast<float>(kLeafObstacleSlots) ? own[frame] : zero;
+    x += total.h2 * (n >= 1.0f ? term : missing);
+    keep &= lanes_at_most(x, total.reject, from);
     if (keep == 0) return;
-  }
-  if (usable && s.obstacles->goal_xyz != nullptr && s.q.num_goal > 0) {
-    F8 own;
-    const float* xyz = s.obstacles->goal_xyz + base;
-    closest_box_roots<true>(s.q.goal_obstacles, s.q.num_goal, xyz, xyz, s.stride, own);
-    for (unsigned left = keep; left != 0; left &= left - 1) {
-      const auto i = static_cast<std::size_t>(__builtin_ctz(left));
-      mine[i] += std::max(
-          0.0, own_obstacle_bound(s.q, s.q.num_goal, s.obstacles->goal_count[base + i], own[i]));
-    }
   }
   for (; keep != 0; keep &= keep - 1) {
     const auto i = static_cast<std::size_t>(__builtin_ctz(keep));
-    keep_if_passes(s.q, base + i, b[i], std::max(s.q.obstacle_bound, mine[i]), s.index, s.bound,
-                   s.count);
+    const double b = config_bound(s.q, gap2[0][i], gap2[1][i]);
+    double mine = 0.0;
+    if (s.frame[0])
+      mine = std::max(
+          0.0, own_obstacle_bound(s.q, s.q.num_init, s.obstacles->count[base + i], own[0][i]));
+    if (s.frame[1])
+      mine += std::max(
+          0.0, own_obstacle_bound(s.q, s.q.num_goal, s.obstacles->goal_count[base + i], own[1][i]));
+    keep_if_passes(s.q, base + i, b, std::max(s.q.obstacle_bound, mine), s.index, s.bound, s.count);
   }
 }
 
@@ -342,7 +430,17 @@ struct Scan {
                                                      const LeafObstacles* obstacles,
                                                      std::size_t stride, std::size_t len,
                                                      std::uint32_t* index, double* bound) {
-  Scan s{q, block, obstacles, stride, reject_above(q), index, bound, 0};
+  Scan s{q,
+         block,
+         obstacles,
+         stride,
+         reject_above(q),
+         {own_frame(q, obstacles, 0), own_frame(q, obstacles, 1)},
+         index,
+         bound,
+         0,
+         false,
+         {}};
   if (len >= kGroup) {
     // The first stage of every group of the chunk before any branch on its outcome: the
     // groups' chains of additions overlap, and a mispredicted branch no longer waits for them.

@@ -610,6 +610,96 @@ TEST_F(TaskIndexTest, LeafScanOwnObstacleBoundsNeverDropWhatTheExactTestKeeps) {
   EXPECT_GT(goal_rejections, 100u);
 }
 
+TEST_F(TaskIndexTest, LeafScanOwnFloatTestKeepsTheDoubleTestsAnswer) {
+  // The float test of the configuration and own obstacle bounds together (LeafQuery::
+  // own_float_test) only spares the double test work: the same tasks with the same bounds as
+  // the double test alone. Checked where it could differ: for every task, the limit at which
+  // the double test alone starts to keep it (found by bisection) and the double just below,
+  // over scales, h1 = 0, one frame and two, tasks with 0 to 5 obstacles per frame (5: more
+  // than the slots), and every length of a group's tail.
+  using task_index_detail::kLeafObstacleSlots;
+  using task_index_detail::LeafScanIsa;
+  Rng rng(23);
+  const std::size_t plain = 3, balls = 1, m = plain + 4 * balls, stride = 64;
+  std::size_t compared = 0, kept = 0;
+  for (const double scale : {1.0, 1e-3, 30.0}) {
+    std::vector<std::uint16_t> block;
+    std::vector<float> z;
+    random_leaf(rng, m, stride, scale, block, z);
+    std::vector<float> xyz[2];
+    std::vector<std::uint8_t> count[2];
+    for (int frame = 0; frame < 2; ++frame) {
+      xyz[frame].assign(3 * kLeafObstacleSlots * stride, std::numeric_limits<float>::infinity());
+      count[frame].resize(stride);
+      for (std::size_t t = 0; t < stride; ++t) {
+        count[frame][t] = static_cast<std::uint8_t>(rng.uniform_index(6));
+        for (std::size_t o = 0; o < std::min<std::size_t>(count[frame][t], kLeafObstacleSlots); ++o)
+          for (std::size_t k = 0; k < 3; ++k)
+            xyz[frame][(k * kLeafObstacleSlots + o) * stride + t] =
+                static_cast<float>(rng.uniform(-scale, scale));
+      }
+    }
+    std::vector<float> query;
+    for (int i = 0; i < 15; ++i) query.push_back(static_cast<float>(rng.uniform(-scale, scale)));
+    for (const double h1 : {1.0, 0.0}) {
+      task_index_detail::LeafQuery lq{z.data(),   plain,        balls,       m,    h1,
+                                      1.0 - 1e-6, 1e-7 * scale, 0.1 * scale, 0.0,  query.data(),
+                                      3,          2.0,          0.5 * scale, 4e-6, 1e-7 * scale};
+      lq.goal_obstacles = query.data() + 9;
+      lq.num_goal = 2;
+      for (int frames = 1; frames <= 2; ++frames) {
+        task_index_detail::LeafObstacles obstacles{xyz[0].data(), count[0].data()};
+        if (frames == 2) {
+          obstacles.goal_xyz = xyz[1].data();
+          obstacles.goal_count = count[1].data();
+        }
+        for (LeafScanIsa isa : {LeafScanIsa::kBase, LeafScanIsa::kAvx2}) {
+          if (!task_index_detail::leaf_scan_isa_available(isa)) continue;
+          const auto run = [&](bool float_test, double limit, std::size_t len,
+                               std::vector<std::uint32_t>& index, std::vector<double>& bound) {
+            lq.own_float_test = float_test;
+            lq.limit = limit;
+            index.assign(stride, 0);
+            bound.assign(stride, 0.0);
+            const std::size_t n = task_index_detail::leaf_candidates(
+                isa, lq, block.data(), &obstacles, stride, len, index.data(), bound.data());
+            index.resize(n);
+            bound.resize(n);
+          };
+          const auto keeps = [&](double limit, std::size_t t) {
+            std::vector<std::uint32_t> index;
+            std::vector<double> bound;
+            run(false, limit, stride, index, bound);
+            return std::find(index.begin(), index.end(), t) != index.end();
+          };
+          for (std::size_t t = 0; t < stride; t += 3) {
+            double lo = -1.0, hi = 1e3 * scale;  // not kept at lo, kept at hi
+            ASSERT_FALSE(keeps(lo, t));
+            ASSERT_TRUE(keeps(hi, t));
+            for (double mid = 0.5 * (lo + hi); mid != lo && mid != hi; mid = 0.5 * (lo + hi))
+              (keeps(mid, t) ? hi : lo) = mid;
+            for (const double limit : {hi, lo}) {
+              for (const std::size_t len : {std::size_t{9}, std::size_t{37}, stride}) {
+                std::vector<std::uint32_t> index_double, index_float;
+                std::vector<double> bound_double, bound_float;
+                run(false, limit, len, index_double, bound_double);
+                run(true, limit, len, index_float, bound_float);
+                EXPECT_EQ(index_float, index_double)
+                    << "task " << t << " limit " << limit << " scale " << scale << " h1 " << h1;
+                EXPECT_EQ(bound_float, bound_double);
+                ++compared;
+                kept += index_double.size();
+              }
+            }
+          }
+        }
+      }
+    }
+  }
+  EXPECT_GT(compared, 500u);
+  EXPECT_GT(kept, 5000u);  // the limits fall among the tasks' bounds, not beyond them all
+}
+
 TEST_F(TaskIndexTest, SmallTreesAnswerAsTheLinearScan) {
   // A root that is a leaf, wide nodes with fewer than 8 children, leaves of every size.
   Rng rng(13);

@@ -84,6 +84,12 @@ struct LeafQuery {
   // The query's goal-frame obstacles, as init_obstacles (with LeafObstacles::goal_xyz).
   const float* goal_obstacles = nullptr;
   std::size_t num_goal = 0;
+  // A task passing its configuration test is tested with its own obstacle bounds first in
+  // float, 8 tasks at a time, against a threshold with margins (as reject_above), and only the
+  // tasks that pass that get the double bounds and the double test. false: the double test
+  // alone, for every task passing its configuration test (the tests compare the two: the same
+  // tasks with the same bounds).
+  bool own_float_test = true;
 };
 // A leaf block's obstacles in one frame, laid out as its embedding: axis k of slot s of task t
 // at xyz[(kLeafObstacleSlots k + s) stride + t] (axis-major, as a node's boxes; unused slots
