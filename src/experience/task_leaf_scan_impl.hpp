@@ -203,14 +203,17 @@ template <class E>
 // is the plain difference, the same value for one subtraction instead of four operations).
 constexpr std::size_t kBoxes = 4;
 static_assert(kBoxes == kLeafObstacleSlots, "a task's obstacle slots are scanned as boxes");
-template <bool kPoints, class E>
+// kUsed < kBoxes reads only the first kUsed boxes, for lanes whose others are all empty (the
+// same minimum: an empty box's gap is +inf).
+template <bool kPoints, std::size_t kUsed = kBoxes, class E>
 [[gnu::always_inline]] inline void closest_box_roots(const float* query, std::size_t count,
                                                      const E* lo, const E* hi,
                                                      std::size_t lane_stride, F8& sum) {
+  static_assert(kUsed >= 1 && kUsed <= kBoxes);
   sum = F8{};
   for (std::size_t o = 0; o < count; ++o, query += 3) {
     F8 closest, acc, g2;
-    for (std::size_t box = 0; box < kBoxes; ++box) {
+    for (std::size_t box = 0; box < kUsed; ++box) {
       acc = F8{};
       for (std::size_t k = 0; k < 3; ++k) {
         const std::size_t f = (k * kBoxes + box) * lane_stride;
@@ -228,6 +231,30 @@ template <bool kPoints, class E>
     }
     sqrt8(closest);
     sum += closest;
+  }
+}
+
+// The leaf scan's closest_box_roots over the tasks' own obstacles (the 8 tasks of a group from
+// xyz, their counts from count): only as many slots as the most of them has (the scenes' tasks
+// have at most 3 obstacles a frame, the slots are 4): up to a fourth of the work spared.
+[[gnu::always_inline]] inline void own_roots(const float* query, std::size_t num, const float* xyz,
+                                             const std::uint8_t* count, std::size_t stride,
+                                             F8& sum) {
+  std::uint8_t most = 0;
+  for (std::size_t i = 0; i < kGroup; ++i) most = std::max(most, count[i]);
+  switch (most) {
+    case 0:
+    case 1:
+      closest_box_roots<true, 1>(query, num, xyz, xyz, stride, sum);
+      break;
+    case 2:
+      closest_box_roots<true, 2>(query, num, xyz, xyz, stride, sum);
+      break;
+    case 3:
+      closest_box_roots<true, 3>(query, num, xyz, xyz, stride, sum);
+      break;
+    default:
+      closest_box_roots<true>(query, num, xyz, xyz, stride, sum);
   }
 }
 
@@ -366,19 +393,12 @@ struct Scan {
   add_plain_gap2_both(s.q, p, s.stride, gap2);
   return passing(gap2, s.reject, from);
 }
-// The rest of the group's sums, then the tasks' own obstacle bounds and the exact test of the
-// lanes that pass every stage.
-[[gnu::noinline]] void last_stage(Scan& s, std::size_t base, std::size_t from, F8 (&gap2)[2]) {
-  const std::uint16_t* p = s.block + base;
-  if (s.q.balls == 0) {
-    add_plain_gap2(s.q, p, s.stride, 1, gap2[1]);
-  } else {
-    add_ball_gap2_both(s.q, p, s.stride, gap2);
-  }
-  F8 roots;
-  root_sum(gap2, roots);
-  unsigned keep = lanes_at_most(roots, s.reject, from);
-  if (keep == 0) return;
+// The tasks' own obstacle bounds of the lanes `keep` of a group that passed its configuration
+// test (its squared gaps gap2, float root sum roots), and the exact test of the lanes that pass
+// them. Not inlined: most groups end at the configuration test (last_stage), whose loop stays
+// small.
+[[gnu::noinline]] void own_stage(Scan& s, std::size_t base, std::size_t from, const F8 (&gap2)[2],
+                                 const F8& roots, unsigned keep) {
   // The tasks' own bounds, per frame: the sum of the frames' is a lower bound of the whole
   // obstacle part (each frame's term is >= 0, so each frame's bound is taken at least 0),
   // which the leaf's bound (boxes over its tasks) rarely matches when obstacles move from task
@@ -398,12 +418,12 @@ struct Scan {
     const float* query = frame == 0 ? s.q.init_obstacles : s.q.goal_obstacles;
     const std::size_t num = frame == 0 ? s.q.num_init : s.q.num_goal;
     const float* xyz = (frame == 0 ? s.obstacles->xyz : s.obstacles->goal_xyz) + base;
-    closest_box_roots<true>(query, num, xyz, xyz, s.stride, own[frame]);
+    const std::uint8_t* count = (frame == 0 ? s.obstacles->count : s.obstacles->goal_count) + base;
+    own_roots(query, num, xyz, count, s.stride, own[frame]);
     if (!test) continue;
     // A task with no obstacle there: the missing-obstacle cost of the query's obstacles, as
     // own_obstacle_bound; with more than the slots: 0 (the double bound is >= 0). A select,
     // not a branch per lane: the counts vary from task to task.
-    const std::uint8_t* count = (frame == 0 ? s.obstacles->count : s.obstacles->goal_count) + base;
     F8 n;
     for (std::size_t i = 0; i < kGroup; ++i) n[i] = static_cast<float>(count[i]);
     const F8 zero = {}, missing = zero + total.missing[frame];
@@ -424,6 +444,21 @@ struct Scan {
           0.0, own_obstacle_bound(s.q, s.q.num_goal, s.obstacles->goal_count[base + i], own[1][i]));
     keep_if_passes(s.q, base + i, b, std::max(s.q.obstacle_bound, mine), s.index, s.bound, s.count);
   }
+}
+
+// The rest of the group's sums, then, for the lanes that pass them, own_stage.
+[[gnu::always_inline]] inline void last_stage(Scan& s, std::size_t base, std::size_t from,
+                                              F8 (&gap2)[2]) {
+  const std::uint16_t* p = s.block + base;
+  if (s.q.balls == 0) {
+    add_plain_gap2(s.q, p, s.stride, 1, gap2[1]);
+  } else {
+    add_ball_gap2_both(s.q, p, s.stride, gap2);
+  }
+  F8 roots;
+  root_sum(gap2, roots);
+  const unsigned keep = lanes_at_most(roots, s.reject, from);
+  if (keep != 0) own_stage(s, base, from, gap2, roots, keep);
 }
 
 [[gnu::always_inline]] inline std::size_t candidates(const LeafQuery& q, const std::uint16_t* block,
