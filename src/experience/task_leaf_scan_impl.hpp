@@ -294,7 +294,7 @@ template <bool kPoints, std::size_t kUsed = kBoxes, class E>
 // The float value of h1 (|g_init| + |g_goal|) + h2 (S_init + S_goal) (S a frame's float sum of
 // roots of closest_box_roots; for a task with no obstacle there the float missing-obstacle
 // cost of the query's, at most the double one; 0 for a frame the scan does not bound or where
-// the task has more obstacles than slots) above which the double test of last_stage surely
+// the task has more obstacles than slots) above which the double test of own_stage surely
 // rejects a task; +inf: no such value is safe to use (the double test alone). Why it is safe:
 // with rho = min(1 - rslack, 1 - obstacle_rslack) and c = h1 two_slack + h2 obstacle_slack n
 // (n the query's obstacles in the frames bounded), the double test's bound b + max(leaf, mine)
@@ -404,7 +404,9 @@ struct Scan {
   // which the leaf's bound (boxes over its tasks) rarely matches when obstacles move from task
   // to task. First in float for the whole group, frame by frame (the goal frame only for a
   // group some lane of which passes with the init frame's); the double bounds, as the test
-  // of keep_if_passes needs them, only for the lanes that pass that.
+  // of keep_if_passes needs them, only for the lanes that pass that. Without the float test
+  // (own_float_test false, or weights a float cannot hold) both frames' roots are computed
+  // and the double test alone decides.
   if (!s.total_known && (s.frame[0] || s.frame[1])) {
     s.total = total_test(s.q, s.obstacles);
     s.total_known = true;

@@ -369,6 +369,31 @@ void random_leaf(Rng& rng, std::size_t m, std::size_t stride, double r,
   for (float& x : z) x = static_cast<float>(rng.uniform(-r, r));
 }
 
+// The tasks' own obstacles of a leaf block of `len` tasks, per frame, as the leaf scan reads
+// them (task_index_detail::LeafObstacles): each task 0 to 5 obstacles (5: more than the slots,
+// no bound of its own), coordinates uniform in [-r, r]; task_xyz gets every task's obstacles
+// in double (all of them), for an exact reference.
+void random_leaf_obstacles(Rng& rng, std::size_t len, double r, std::vector<float> (&xyz)[2],
+                           std::vector<std::uint8_t> (&count)[2],
+                           std::vector<std::vector<double>> (&task_xyz)[2]) {
+  using task_index_detail::kLeafObstacleSlots;
+  for (int frame = 0; frame < 2; ++frame) {
+    task_xyz[frame].assign(len, {});
+    xyz[frame].assign(3 * kLeafObstacleSlots * len, std::numeric_limits<float>::infinity());
+    count[frame].resize(len);
+    for (std::size_t t = 0; t < len; ++t) {
+      count[frame][t] = static_cast<std::uint8_t>(rng.uniform_index(6));
+      for (std::size_t o = 0; o < count[frame][t]; ++o)
+        for (std::size_t k = 0; k < 3; ++k) {
+          const double x = rng.uniform(-r, r);
+          task_xyz[frame][t].push_back(x);
+          if (count[frame][t] <= kLeafObstacleSlots)
+            xyz[frame][(k * kLeafObstacleSlots + o) * len + t] = static_cast<float>(x);
+        }
+    }
+  }
+}
+
 TEST_F(TaskIndexTest, LeafScanIsSameOnEveryInstructionSet) {
   using task_index_detail::LeafScanIsa;
   // The kernel alone: random blocks (2 plain coordinates and a ball per half), every length.
@@ -505,32 +530,17 @@ TEST_F(TaskIndexTest, LeafScanOwnObstacleBoundsNeverDropWhatTheExactTestKeeps) {
   // must be kept (b: its configuration bound from a scan with an infinite limit); every task
   // kept passes the configuration test alone; the own bounds do reject some tasks, and with
   // the goal frame's some that the init frame's alone keeps at the same limit.
-  using task_index_detail::kLeafObstacleSlots;
   using task_index_detail::LeafScanIsa;
   Rng rng(17);
   const std::size_t plain = 3, balls = 1, m = plain + 4 * balls, len = 64;
   std::vector<std::uint16_t> block;
   std::vector<float> z;
   random_leaf(rng, m, len, 1.0, block, z);
-  // Each task, per frame: 0 to 5 obstacles (5: more than the slots, no bound of its own).
+  // Each task, per frame: 0 to 5 obstacles.
   std::vector<std::vector<double>> task_xyz[2];
   std::vector<float> xyz[2];
   std::vector<std::uint8_t> count[2];
-  for (int frame = 0; frame < 2; ++frame) {
-    task_xyz[frame].resize(len);
-    xyz[frame].assign(3 * kLeafObstacleSlots * len, std::numeric_limits<float>::infinity());
-    count[frame].resize(len);
-    for (std::size_t t = 0; t < len; ++t) {
-      count[frame][t] = static_cast<std::uint8_t>(rng.uniform_index(6));
-      for (std::size_t o = 0; o < count[frame][t]; ++o)
-        for (std::size_t k = 0; k < 3; ++k) {
-          const double x = rng.uniform(-0.5, 0.5);
-          task_xyz[frame][t].push_back(x);
-          if (count[frame][t] <= kLeafObstacleSlots)
-            xyz[frame][(k * kLeafObstacleSlots + o) * len + t] = static_cast<float>(x);
-        }
-    }
-  }
+  random_leaf_obstacles(rng, len, 0.5, xyz, count, task_xyz);
   // The query: 3 obstacles in the init frame, 2 in the goal frame.
   std::vector<double> query_xyz;
   std::vector<float> query_f;
@@ -617,7 +627,6 @@ TEST_F(TaskIndexTest, LeafScanOwnFloatTestKeepsTheDoubleTestsAnswer) {
   // the double test alone starts to keep it (found by bisection) and the double just below,
   // over scales, h1 = 0, one frame and two, tasks with 0 to 5 obstacles per frame (5: more
   // than the slots), and every length of a group's tail.
-  using task_index_detail::kLeafObstacleSlots;
   using task_index_detail::LeafScanIsa;
   Rng rng(23);
   const std::size_t plain = 3, balls = 1, m = plain + 4 * balls, stride = 64;
@@ -628,17 +637,8 @@ TEST_F(TaskIndexTest, LeafScanOwnFloatTestKeepsTheDoubleTestsAnswer) {
     random_leaf(rng, m, stride, scale, block, z);
     std::vector<float> xyz[2];
     std::vector<std::uint8_t> count[2];
-    for (int frame = 0; frame < 2; ++frame) {
-      xyz[frame].assign(3 * kLeafObstacleSlots * stride, std::numeric_limits<float>::infinity());
-      count[frame].resize(stride);
-      for (std::size_t t = 0; t < stride; ++t) {
-        count[frame][t] = static_cast<std::uint8_t>(rng.uniform_index(6));
-        for (std::size_t o = 0; o < std::min<std::size_t>(count[frame][t], kLeafObstacleSlots); ++o)
-          for (std::size_t k = 0; k < 3; ++k)
-            xyz[frame][(k * kLeafObstacleSlots + o) * stride + t] =
-                static_cast<float>(rng.uniform(-scale, scale));
-      }
-    }
+    std::vector<std::vector<double>> task_xyz[2];
+    random_leaf_obstacles(rng, stride, scale, xyz, count, task_xyz);
     std::vector<float> query;
     for (int i = 0; i < 15; ++i) query.push_back(static_cast<float>(rng.uniform(-scale, scale)));
     for (const double h1 : {1.0, 0.0}) {
