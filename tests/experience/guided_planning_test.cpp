@@ -370,6 +370,75 @@ TEST(GuidedPlanning, AnExhaustedTreeTakesTheExamplesAgain) {
   expect_fewer_iterations(recycling, once);
 }
 
+// BoxChecker recording the edges it is asked about (from, to).
+class EdgeRecordingChecker : public BoxChecker {
+ public:
+  using BoxChecker::BoxChecker;
+  bool is_motion_valid(ConfigView a, ConfigView b) {
+    edges.emplace_back(std::vector<double>(a.begin(), a.end()),
+                       std::vector<double>(b.begin(), b.end()));
+    return BoxChecker::is_motion_valid(a, b);
+  }
+  std::vector<std::pair<std::vector<double>, std::vector<double>>> edges;
+};
+
+// Algorithm 2, lines 3-6 and 26: the start tree aims at a_1 first, the goal tree at a_k (the
+// attractors reversed), and the trees take turns. The first EXTENDs (edges of at most `range`
+// from a root: line 11's bridge test joins the two roots, farther apart) are from the start
+// towards a_1, then from the goal towards a_3.
+TEST(GuidedPlanning, StartTreeAimsAtTheFirstAttractorGoalTreeAtTheLast) {
+  World w;
+  EdgeRecordingChecker checker(7, w.boxes, 0.01);
+  Path attractors(7);
+  const std::vector<double> a1 = test::config(7, 0.3, 0.5), a2 = test::config(7, 0.5, 0.5),
+                            a3 = test::config(7, 0.7, 0.5);
+  for (const auto* a : {&a1, &a2, &a3}) attractors.push_back(*a);
+  const GuidedPlanningSettings s = settings_for(3, 2);  // two iterations: one per tree
+  const PlannerResult r = guided_plan(w.space, checker, w.start, w.goal, attractors, s);
+  EXPECT_EQ(r.stats.iterations, 2u);
+  const double range = s.planner.range;
+  // The unit direction from `from` to `to`.
+  auto direction = [](const std::vector<double>& from, const std::vector<double>& to) {
+    std::vector<double> d(from.size());
+    double n = 0.0;
+    for (std::size_t i = 0; i < d.size(); ++i) {
+      d[i] = to[i] - from[i];
+      n += d[i] * d[i];
+    }
+    for (double& x : d) x /= std::sqrt(n);
+    return d;
+  };
+  auto cosine = [](const std::vector<double>& u, const std::vector<double>& v) {
+    double c = 0.0;
+    for (std::size_t i = 0; i < u.size(); ++i) c += u[i] * v[i];
+    return c;
+  };
+  std::vector<std::pair<std::vector<double>, std::vector<double>>> extends;
+  for (const auto& [from, to] : checker.edges)
+    if (w.space.distance(from, to) <= range + 1e-12) extends.emplace_back(from, to);
+  ASSERT_EQ(extends.size(), 2u);
+  EXPECT_TRUE(extends[0].first == w.start);
+  EXPECT_NEAR(w.space.distance(extends[0].first, extends[0].second), range, 1e-12);
+  EXPECT_GT(cosine(direction(w.start, extends[0].second), direction(w.start, a1)), 1.0 - 1e-9);
+  EXPECT_TRUE(extends[1].first == w.goal);
+  const std::vector<double> step = direction(w.goal, extends[1].second);
+  EXPECT_GT(cosine(step, direction(w.goal, a3)), 1.0 - 1e-9);
+  EXPECT_LT(cosine(step, direction(w.goal, a1)), 0.99);  // not the attractors in their order
+}
+
+TEST(GuidedPlanning, StartEqualToTheGoalIsSolvedWithoutSearch) {
+  World w;
+  Path attractors(7);
+  attractors.push_back(test::config(7, 0.5, 0.5));
+  const PlannerResult r =
+      guided_plan(w.space, w.checker, w.start, w.start, attractors, settings_for(1, 100));
+  ASSERT_TRUE(r.solved()) << r.message;
+  EXPECT_EQ(r.stats.iterations, 0u);
+  ASSERT_EQ(r.path.size(), 2u);
+  EXPECT_EQ(r.length, 0.0);
+  EXPECT_TRUE(std::equal(w.start.begin(), w.start.end(), r.path.back().begin()));
+}
+
 TEST(GuidedPlanning, InvalidInputsAnswerAtOnce) {
   World w;
   GuidedPlanningSettings s = settings_for(0, 0);

@@ -23,7 +23,9 @@ PlannerSettings budget_settings(std::uint64_t seed, std::uint64_t iterations, do
   return s;
 }
 
-// The 2D and 7D narrow passages: a wall at x in [0.45, 0.55] with a gap of half-width 0.04.
+// The 2D and 7D narrow passages: a wall at x in [0.45, 0.55] with a gap of half-width 0.04
+// around 0.5 in the gap coordinates. The goal is off the gap's axis, so the straight line from
+// the start crosses the wall (tested below): the tree must find the gap.
 struct Passage {
   int nq;
   BoxSpace space;
@@ -34,7 +36,7 @@ struct Passage {
         space(n, 0.0, 1.0),
         checker(n, test::wall_with_gap(n, 0.45, 0.55, 0.04, gap_dims), resolution),
         start(test::config(n, 0.1, 0.2)),
-        goal(test::config(n, 0.9, 0.8)) {}
+        goal(test::config(n, 0.9, 0.3)) {}
 };
 
 void expect_valid_solution(const PlannerResult& r, const Passage& w, double resolution) {
@@ -53,6 +55,10 @@ void expect_valid_solution(const PlannerResult& r, const Passage& w, double reso
 TEST(RrtConnect, SolvesTheNarrowPassage2DAnd7D) {
   for (int nq : {2, 7}) {
     Passage w(nq, 0.01, nq == 2 ? 1 : 2);
+    {
+      BoxChecker probe = w.checker;
+      ASSERT_FALSE(probe.is_motion_valid(w.start, w.goal)) << "the straight line must be blocked";
+    }
     const PlannerResult r =
         rrt_connect(w.space, w.checker, w.start, w.goal, budget_settings(1, 20000, 0.1));
     expect_valid_solution(r, w, 0.01);
@@ -90,6 +96,11 @@ TEST(RrtConnect, SameSeedAndBudgetSamePathBitForBit) {
   const PlannerResult b =
       rrt_connect(w2.space, w2.checker, w2.start, w2.goal, budget_settings(99, 20000, 0.1));
   ASSERT_TRUE(a.solved());
+  // A search and a shortcut with something to do: the straight line is blocked, so the
+  // simplified path keeps a waypoint in the gap.
+  ASSERT_GT(a.raw_path.size(), a.path.size());
+  ASSERT_GE(a.path.size(), 3u);
+  EXPECT_GT(a.stats.iterations, 10u);
   EXPECT_TRUE(a.raw_path == b.raw_path);
   EXPECT_TRUE(a.path == b.path);
   EXPECT_EQ(a.stats.iterations, b.stats.iterations);
@@ -115,7 +126,6 @@ TEST(RrtConnect, KdTreeWorkspaceFindsTheSameTrees) {
   // The kd-tree returns the same nearest nodes (no ties with random doubles), so the search
   // runs identically.
   Passage w1(7, 0.01, 3), w2(7, 0.01, 3);
-  w1.goal = w2.goal = test::config(7, 0.9, 0.3);  // the straight line misses the gap
   PlannerWorkspace<KdTreeNearest<JointMetric>> kd;
   const PlannerResult a =
       rrt_connect(w1.space, w1.checker, w1.start, w1.goal, budget_settings(21, 20000, 0.1), kd);
@@ -201,6 +211,24 @@ TEST(RrtConnect, TimesOutOnTheIterationBudget) {
   EXPECT_EQ(r.stats.iterations, 500u);
   EXPECT_GT(r.stats.nodes, 2u);
   EXPECT_TRUE(r.path.empty());
+}
+
+TEST(RrtConnect, StartEqualToTheGoalIsSolvedWithoutSearch) {
+  Passage w(7, 0.01, 2);
+  PlannerSettings s = budget_settings(4, 1000, 0.1);
+  const PlannerResult r = rrt_connect(w.space, w.checker, w.start, w.start, s);
+  ASSERT_TRUE(r.solved()) << r.message;
+  EXPECT_EQ(r.stats.iterations, 0u);
+  EXPECT_EQ(r.stats.nodes, 2u);             // the two roots
+  EXPECT_EQ(r.stats.collision_checks, 2u);  // check_query's start and goal
+  ASSERT_EQ(r.raw_path.size(), 2u);
+  EXPECT_TRUE(r.raw_path == r.path);
+  for (std::size_t i = 0; i < 2; ++i)
+    EXPECT_TRUE(std::equal(w.start.begin(), w.start.end(), r.path[i].begin()));
+  EXPECT_EQ(r.length, 0.0);
+  // A start in collision is still refused first.
+  const std::vector<double> in_wall = test::config(7, 0.5, 0.1);
+  EXPECT_EQ(rrt_connect(w.space, w.checker, in_wall, in_wall, s).status, PlanStatus::kInvalidStart);
 }
 
 TEST(RrtConnect, FreeSpaceIsSolvedInOneIteration) {

@@ -206,6 +206,10 @@ PlannerResult guided_plan(const S& space, C& checker, ConfigView start, ConfigVi
   const Deadline deadline(ps.time_limit_s, ps.max_iterations);
   Rng rng(ps.seed);
   ws.reset(space, start, goal, ps.reserve_nodes);
+  if (start_is_goal(space, start, goal, ws)) {
+    rec.end_search(ws, 0);
+    return rec.solve(space, checker, ws.path, ps, fine_resolution);
+  }
   PlannerStats& stats = rec.result().stats;
   const auto& metric = ws.nearest[0].metric();  // squared space distance
 

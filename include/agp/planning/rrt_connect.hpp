@@ -34,6 +34,10 @@ PlannerResult rrt_connect(const S& space, C& checker, ConfigView start, ConfigVi
   const Deadline deadline(settings.time_limit_s, settings.max_iterations);
   Rng rng(settings.seed);
   ws.reset(space, start, goal, settings.reserve_nodes);
+  if (start_is_goal(space, start, goal, ws)) {
+    rec.end_search(ws, 0);
+    return rec.solve(space, checker, ws.path, settings, fine_resolution);
+  }
   const ConfigSpan q_rand(ws.q_sample);
   const ConfigSpan q_new(ws.q_new);
 

@@ -181,6 +181,18 @@ std::optional<PlanStatus> check_query(const S& space, C& checker, ConfigView sta
   return std::nullopt;
 }
 
+// A start equal to the goal (both checked by check_query) needs no search: the path is the two
+// equal waypoints, solved at iteration 0. Without this the first EXTEND would grow a node that
+// CONNECT then reaches from the goal, giving start - node - start.
+template <Space S, class NN>
+bool start_is_goal(const S& space, ConfigView start, ConfigView goal, PlannerWorkspace<NN>& ws) {
+  if (space.distance(start, goal) != 0.0) return false;
+  ws.path.clear();
+  ws.path.push_back(start);
+  ws.path.push_back(goal);
+  return true;
+}
+
 // Writes into ws.path the path root(start tree) .. a, then b .. root(goal tree), with the tree
 // node of every waypoint in ws.labels. When `b_duplicates_a` (CONNECT reached a's copy), b's
 // own waypoint is left out and the edge a - parent(b) stands for the tree edge b - parent(b).
