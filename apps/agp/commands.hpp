@@ -3,14 +3,19 @@
 
 #include <CLI/CLI.hpp>
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
+#include <filesystem>
 #include <functional>
 #include <memory>
 #include <string>
 #include <vector>
 
 #include "agp/core/error.hpp"
+
+#include <unistd.h>
 
 namespace agp::cli {
 
@@ -37,7 +42,22 @@ inline void check_planner_options(double time_limit_s, std::uint64_t max_iterati
   AGP_DEMAND(
       (time_limit_s > 0.0 && std::isfinite(time_limit_s)) || max_iterations > 0,
       "no termination: --time-limit " << time_limit_s << " needs --max-iterations > 0 beside it");
-  AGP_DEMAND(range > 0.0 && std::isfinite(range), "--range must be > 0, got " << range);
+  AGP_DEMAND(range > 0.0 && std::isfinite(range), "--range must be finite and > 0, got " << range);
+}
+
+// An output file must be writable before any planning: a planner that stores its task (agp)
+// would otherwise change the database and then fail to write the path.
+inline void check_writable_file(const std::string& path, const char* option) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const fs::path p(path);
+  AGP_DEMAND(!fs::is_directory(p, ec), option << " '" << path << "' is a folder, not a file");
+  const fs::path parent = p.parent_path().empty() ? fs::path(".") : p.parent_path();
+  AGP_DEMAND(fs::is_directory(parent, ec),
+             option << " '" << path << "': '" << parent.string() << "' is not an existing folder");
+  const bool exists = fs::exists(p, ec);
+  AGP_DEMAND(::access((exists ? p : parent).c_str(), W_OK) == 0,
+             option << " '" << path << "' cannot be written (" << std::strerror(errno) << ")");
 }
 
 // The OMPL peers stop on time only (their iteration count is not ours to budget).

@@ -43,6 +43,8 @@ VecX parse_config(const std::string& text, int nq, const char* what) {
   std::stringstream ss(text);
   std::string item;
   while (std::getline(ss, item, ',')) {
+    // Spaces around a value are allowed ("0.1, 0.2"): strtod skips the leading ones.
+    item.erase(item.find_last_not_of(" \t\r\n") + 1);
     char* end = nullptr;
     const double x = std::strtod(item.c_str(), &end);
     AGP_DEMAND(end != item.c_str() && *end == '\0' && std::isfinite(x),
@@ -65,6 +67,7 @@ int run_plan(const PlanOptions& o) {
   check_planner_options(o.time_limit_s, o.max_iterations, o.range);
   check_time_limit_for(o.planner, o.time_limit_s);
   check_post_processing_for({o.planner}, o.smooth, o.partial_shortcuts);
+  if (!o.out.empty() && o.out != "-") check_writable_file(o.out, "--out");
   const Scenario scenario = load_scenario(o.scenario);
   const std::uint64_t seed = o.seed_given ? o.seed : scenario.default_seed;
   AGP_DEMAND(o.task >= 0, "--task must be >= 0, got " << o.task);

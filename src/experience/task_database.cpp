@@ -1158,6 +1158,10 @@ TaskDatabase::TaskDatabase(const std::string& path, const ConfigSpace& space,
       if (s.step(file)) objects = sqlite3_column_int64(s.get(), 0);
     }
   } catch (const Error& e) {
+    // An SQLite file whose pages do not hold together (truncated, overwritten) is not the same
+    // complaint as a file that is no SQLite database at all.
+    if ((sqlite3_errcode(db) & 0xff) == SQLITE_CORRUPT)
+      AGP_THROW("task database '" << file << "' is corrupt or truncated (" << e.what() << ")");
     AGP_THROW("'" << file << "' is not an agp task database (" << e.what() << ")");
   }
 

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
@@ -67,6 +68,19 @@ std::string xml(const std::string& s) {
     }
   }
   return o;
+}
+
+// A total time for the legend with three significant digits in s or ms: short runs total
+// well under 10 ms, which two decimals of seconds would show as 0.00 s.
+std::string seconds_label(double s) {
+  char buf[32];
+  if (s >= 1.0 || s == 0.0 || !std::isfinite(s))
+    std::snprintf(buf, sizeof buf, "%.2f s", s);
+  else if (s >= 1e-3)
+    std::snprintf(buf, sizeof buf, "%.3g ms", s * 1e3);
+  else
+    std::snprintf(buf, sizeof buf, "%.3g us", s * 1e6);
+  return buf;
 }
 
 void write_svg(const BenchRun& run, const std::vector<PlannerSummary>& sums,
@@ -150,8 +164,8 @@ void write_svg(const BenchRun& run, const std::vector<PlannerSummary>& sums,
     const auto& s = sums[i];
     f << "<rect x=\"" << L + 10 << "\" y=\"" << T + 8 + 16 * i
       << "\" width=\"12\" height=\"3\" fill=\"" << c << "\"/><text x=\"" << L + 28 << "\" y=\""
-      << T + 13 + 16 * i << "\">" << xml(s.planner) << ": total " << s.total_time_s << " s, "
-      << s.solved << "/" << s.tasks << " solved</text>\n";
+      << T + 13 + 16 * i << "\">" << xml(s.planner) << ": total " << seconds_label(s.total_time_s)
+      << ", " << s.solved << "/" << s.tasks << " solved</text>\n";
   }
   if (any_db)
     f << "<text x=\"" << L + pw - 10 << "\" y=\"" << T + 14

@@ -12,15 +12,16 @@ namespace agp {
 void IkSettings::validate() const {
   AGP_DEMAND(max_iterations > 0, "ik: max_iterations must be > 0, got " << max_iterations);
   AGP_DEMAND(max_restarts >= 0, "ik: max_restarts must be >= 0, got " << max_restarts);
-  AGP_DEMAND(std::isfinite(damping) && damping > 0.0, "ik: damping must be > 0, got " << damping);
+  AGP_DEMAND(std::isfinite(damping) && damping > 0.0,
+             "ik: damping must be finite and > 0, got " << damping);
   AGP_DEMAND(std::isfinite(position_tolerance) && position_tolerance > 0.0,
-             "ik: position_tolerance must be > 0, got " << position_tolerance);
+             "ik: position_tolerance must be finite and > 0, got " << position_tolerance);
   AGP_DEMAND(std::isfinite(rotation_tolerance) && rotation_tolerance > 0.0,
-             "ik: rotation_tolerance must be > 0, got " << rotation_tolerance);
+             "ik: rotation_tolerance must be finite and > 0, got " << rotation_tolerance);
   AGP_DEMAND(std::isfinite(rotation_weight) && rotation_weight >= 0.0,
-             "ik: rotation_weight must be >= 0, got " << rotation_weight);
+             "ik: rotation_weight must be finite and >= 0, got " << rotation_weight);
   AGP_DEMAND(std::isfinite(max_step) && max_step > 0.0,
-             "ik: max_step must be > 0, got " << max_step);
+             "ik: max_step must be finite and > 0, got " << max_step);
 }
 
 namespace {

@@ -108,9 +108,12 @@ TEST_F(CliTest, NumbersOutOfRangeNameTheOptionAndTheValue) {
                  "--time-limit must be a number of seconds >= 0, got nan");
   expect_refused({"plan", "--scenario", kScene, "--time-limit", "0"},
                  "no termination: --time-limit 0 needs --max-iterations > 0");
-  expect_refused({"plan", "--scenario", kScene, "--range", "0"}, "--range must be > 0, got 0");
+  expect_refused({"plan", "--scenario", kScene, "--range", "0"},
+                 "--range must be finite and > 0, got 0");
   expect_refused({"bench", "--scenario", kScene, "--out", "o", "--range", "-1"},
-                 "--range must be > 0, got -1");
+                 "--range must be finite and > 0, got -1");
+  expect_refused({"plan", "--scenario", kScene, "--range", "inf"},
+                 "--range must be finite and > 0, got inf");
   expect_refused(
       with({"bench", "--scenario", kScene, "--out", "o", "--planners", "rrtconnect,ompl-thunder"},
            kBudget),
@@ -152,6 +155,11 @@ TEST_F(CliTest, ConfigurationsAreCheckedBeforeAnyPlanning) {
                  "--start: 'nan' is not a finite number");
   expect_refused({"plan", "--scenario", kScene, "--goal", "1,2"},
                  "--goal has 2 values, the group's configuration has 8");
+  expect_refused({"plan", "--scenario", kScene, "--goal", "1,,2"},
+                 "--goal: '' is not a finite number");
+  // Spaces around the values are fine: the same refusal as without them.
+  expect_refused({"plan", "--scenario", kScene, "--goal", " 1 , 2 "},
+                 "--goal has 2 values, the group's configuration has 8");
   // Well-formed but out of the joint limits: the planner's status, at once (no search).
   const CliRun r = agp(
       with({"plan", "--scenario", kScene, "--planner", "rrtconnect", "--start", "9,9,9,9,9,9,9,9"},
@@ -170,10 +178,48 @@ TEST_F(CliTest, AnOutputFolderThatCannotBeMadeIsAClearError) {
                        (dir_ / "file" / "sub").string()},
                       kBudget),
                  "cannot create the output folder");
-  expect_refused(with({"plan", "--scenario", kScene, "--planner", "rrtconnect", "--out",
+  // Refused before planning: agp would otherwise have stored the task in its database.
+  const std::string db = (dir_ / "tasks.db").string();
+  expect_refused(with({"plan", "--scenario", kScene, "--planner", "agp", "--db", db, "--out",
                        (dir_ / "file" / "path.json").string()},
                       kBudget),
-                 "cannot write");
+                 "is not an existing folder");
+  expect_refused(with({"plan", "--scenario", kScene, "--planner", "agp", "--db", db, "--out",
+                       (dir_ / "missing" / "path.json").string()},
+                      kBudget),
+                 "is not an existing folder");
+  expect_refused(
+      with({"plan", "--scenario", kScene, "--planner", "agp", "--db", db, "--out", dir_.string()},
+           kBudget),
+      "is a folder, not a file");
+  EXPECT_FALSE(fs::exists(db)) << "a refused plan opened its database";
+}
+
+// The task database is checked where the tool opens it: a file that is not one, and one made
+// for another robot, are refused with messages naming the file; neither is modified.
+TEST_F(CliTest, ATaskDatabaseOfAnotherModelOrNoneIsRefused) {
+  const fs::path text = dir_ / "notes.db";
+  std::ofstream(text) << "not a database\n";
+  expect_refused(with({"plan", "--scenario", kScene, "--planner", "agp", "--db", text.string(),
+                       "--out", (dir_ / "p.json").string()},
+                      kBudget),
+                 "is not an agp task database");
+  EXPECT_EQ(read_file(text), "not a database\n");
+  // A database of the Panda (made by planning one of its tasks), opened for the humanoid.
+  const std::string panda = std::string(AGP_SOURCE_DIR) + "/scenarios/panda_bookshelf_tall.yaml";
+  const fs::path db = dir_ / "panda.db";
+  const CliRun made = agp(with({"plan", "--scenario", panda, "--planner", "agp", "--db",
+                                db.string(), "--out", (dir_ / "panda.json").string()},
+                               kBudget));
+  ASSERT_TRUE(made.exit_code == 0 || made.exit_code == 1) << made.err;
+  ASSERT_TRUE(fs::exists(db));
+  const auto size = fs::file_size(db);
+  expect_refused(with({"plan", "--scenario", kScene, "--planner", "agp", "--db", db.string(),
+                       "--out", (dir_ / "p.json").string()},
+                      kBudget),
+                 "was made for model");
+  EXPECT_EQ(fs::file_size(db), size);
+  EXPECT_FALSE(fs::exists(dir_ / "p.json"));
 }
 
 TEST_F(CliTest, PlanWritesThePathAndRepeatsItBitForBit) {

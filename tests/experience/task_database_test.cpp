@@ -1144,7 +1144,10 @@ TEST_F(TaskDatabaseTest, CorruptRowsAndFilesAreReportedNotLoaded) {
   const auto size = fs::file_size(cut);
   ASSERT_GT(size, 40000u);
   fs::resize_file(cut, size / 3);
-  EXPECT_THROW(TaskDatabase(cut, space, signature), Error);
+  e = error_of([&] { TaskDatabase db(cut, space, signature); });
+  EXPECT_NE(e.find("is corrupt or truncated"), std::string::npos) << e;
+  EXPECT_NE(e.find("cut.db"), std::string::npos) << e;
+  EXPECT_EQ(fs::file_size(cut), size / 3);  // refused, not repaired or rewritten
 }
 
 }  // namespace

@@ -133,6 +133,14 @@ TEST(BenchResults, WritesTheFourFilesWithTheDocumentedKeys) {
       rows[1].find(",0,60,2,1.5,3,1,skipped_similar,0.00025,0.000125,6.25e-05,25,0.0005,0.00025"),
       std::string::npos)
       << rows[1];
+  // The figure's legend gives each planner's total in a unit that shows it: agp's 10 ms and
+  // rrtconnect's 16 ms, not "0.01 s" and "0.02 s".
+  std::ifstream svg_in(dir / "time_per_task.svg");
+  std::stringstream svg_text;
+  svg_text << svg_in.rdbuf();
+  const std::string svg = svg_text.str();
+  EXPECT_NE(svg.find("agp: total 10 ms, 3/4 solved"), std::string::npos) << svg;
+  EXPECT_NE(svg.find("rrtconnect: total 16 ms, 4/4 solved"), std::string::npos) << svg;
 }
 
 TEST(BenchResults, UnwritableFolderIsAClearError) {
