@@ -1,11 +1,13 @@
 // Collision-checking kernels (issue 2, item 4): forward kinematics of the sphere model, one
 // configuration check (valid and invalid configurations separately, and a mix), the same eight
 // (AVX-512: sixteen) at a time (check_many: the SIMD batch path), and one edge check, for
-//   - the humanoid right_arm group in the default bookshelf scene (scenarios/humanoid_bookshelf.yaml,
+//   - the humanoid right_arm group in the default bookshelf scene
+//   (scenarios/humanoid_bookshelf.yaml,
 //     22 box obstacles);
 //   - the Panda in MotionBenchMaker bookshelf_tall problem 1 (scenarios/panda_bookshelf_tall.yaml).
-// Rates are per configuration ("items_per_second"); the counters give the machine-independent
-// work per configuration (broad-phase link tests, narrow-phase sphere tests).
+// Rates are per configuration ("items_per_second"); the counters give the work per configuration
+// (broad-phase link tests, narrow-phase sphere tests), independent of the machine's speed but
+// not of the batch kernel's width (agp::collision_batch_kernel(), in the blocks' stamps).
 //
 //   cmake -S . -B build -DCMAKE_BUILD_TYPE=Release && cmake --build build --target collision_bench
 //   build/bin/collision_bench --benchmark_min_time=1
@@ -33,12 +35,13 @@ struct Scene {
   agp::Scenario scenario;
   std::unique_ptr<CollisionChecker> checker;
   int nq = 0;
-  std::vector<double> valid, invalid, mixed;  // configurations, nq each
-  std::vector<double> edge_a, edge_b;         // edges with valid endpoints
-  std::vector<double> edge_bad_a, edge_bad_b; // edges with valid endpoints and a collision inside
+  std::vector<double> valid, invalid, mixed;   // configurations, nq each
+  std::vector<double> edge_a, edge_b;          // edges with valid endpoints
+  std::vector<double> edge_bad_a, edge_bad_b;  // edges with valid endpoints and a collision inside
   int count(const std::vector<double>& v) const { return static_cast<int>(v.size()) / nq; }
   ConfigView at(const std::vector<double>& v, int i) const {
-    return ConfigView(v.data() + static_cast<std::ptrdiff_t>(i % count(v)) * nq, static_cast<std::size_t>(nq));
+    return ConfigView(v.data() + static_cast<std::ptrdiff_t>(i % count(v)) * nq,
+                      static_cast<std::size_t>(nq));
   }
 };
 
@@ -46,7 +49,8 @@ std::unique_ptr<Scene> make_scene(const std::string& file, int task) {
   auto s = std::make_unique<Scene>();
   s->scenario = agp::load_scenario(std::string(AGP_SOURCE_DIR) + "/scenarios/" + file);
   const agp::Scenario& sc = s->scenario;
-  s->checker = std::make_unique<CollisionChecker>(sc.model, sc.group, sc.collision, sc.disabled_collisions);
+  s->checker =
+      std::make_unique<CollisionChecker>(sc.model, sc.group, sc.collision, sc.disabled_collisions);
   s->checker->set_attached(sc.attached);
   agp::Environment env = sc.environment;
   if (task >= 0) env = agp::make_task(sc, sc.default_seed, task).environment;
@@ -64,7 +68,9 @@ std::unique_ptr<Scene> make_scene(const std::string& file, int task) {
   }
   int tries = 0;
   while ((s->count(s->edge_a) < 1024 || s->count(s->edge_bad_a) < 1024) && tries++ < 200000) {
-    const ConfigView a = s->at(s->valid, static_cast<int>(rng.uniform_index(static_cast<std::uint64_t>(s->count(s->valid)))));
+    const ConfigView a =
+        s->at(s->valid,
+              static_cast<int>(rng.uniform_index(static_cast<std::uint64_t>(s->count(s->valid)))));
     s->checker->space().sample_uniform(rng, b);
     const double d = s->checker->space().distance(a, b);
     if (d > 1.0) {
@@ -80,10 +86,12 @@ std::unique_ptr<Scene> make_scene(const std::string& file, int task) {
     B.insert(B.end(), b.begin(), b.end());
   }
   s->checker->reset_counters();
-  std::fprintf(stderr, "%s: %d spheres, %d obstacles, %d checked pairs; %d valid / %d invalid samples, %d / %d edges\n",
+  std::fprintf(stderr,
+               "%s: %d spheres, %d obstacles, %d checked pairs; %d valid / %d invalid samples, %d "
+               "/ %d edges\n",
                file.c_str(), s->checker->num_spheres(), s->checker->num_obstacles(),
-               s->checker->count_pairs(agp::PairRule::kChecked), s->count(s->valid), s->count(s->invalid),
-               s->count(s->edge_a), s->count(s->edge_bad_a));
+               s->checker->count_pairs(agp::PairRule::kChecked), s->count(s->valid),
+               s->count(s->invalid), s->count(s->edge_a), s->count(s->edge_bad_a));
   return s;
 }
 
@@ -119,7 +127,8 @@ void fk_model(benchmark::State& state, Scene& (*scene)()) {
 void fk_spheres(benchmark::State& state, Scene& (*scene)()) {
   Scene& s = scene();
   int i = 0;
-  for (auto _ : state) benchmark::DoNotOptimize(s.checker->sphere_kinematics(s.at(s.mixed, i++), false));
+  for (auto _ : state)
+    benchmark::DoNotOptimize(s.checker->sphere_kinematics(s.at(s.mixed, i++), false));
   state.SetItemsProcessed(state.iterations());
 }
 
@@ -168,9 +177,12 @@ void edge_check(benchmark::State& state, Scene& (*scene)(), bool valid_edges) {
     ++i;
   }
   const auto& c = s.checker->counters();
-  state.SetItemsProcessed(static_cast<std::int64_t>(c.motion_configs));  // configurations per second
-  state.counters["edges/s"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
-  state.counters["cfg/edge"] = static_cast<double>(c.motion_configs) / static_cast<double>(state.iterations());
+  state.SetItemsProcessed(
+      static_cast<std::int64_t>(c.motion_configs));  // configurations per second
+  state.counters["edges/s"] =
+      benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+  state.counters["cfg/edge"] =
+      static_cast<double>(c.motion_configs) / static_cast<double>(state.iterations());
   per_config_counters(state, c, static_cast<double>(std::max<std::uint64_t>(c.motion_configs, 1)));
 }
 

@@ -42,7 +42,17 @@ def machine():
                     break
     except OSError:
         pass
-    return f"{model}, {os.cpu_count()} logical cores, {platform.system()} {platform.release()}"
+    desc = f"{model}, {os.cpu_count()} logical cores, {platform.system()} {platform.release()}"
+    # The collision kernel's width: the collision checks the blocks count depend on it.
+    try:
+        out = subprocess.run([os.path.join(BIN, "agp"), "--version"], capture_output=True,
+                             text=True, check=True).stdout
+        m = re.search(r"collision kernel (\S+), (\d+) lanes", out)
+        if m:
+            desc += f", collision kernel {m.group(1)} ({m.group(2)} lanes)"
+    except (OSError, subprocess.CalledProcessError):
+        pass
+    return desc
 
 
 def git_sha():
@@ -271,9 +281,9 @@ def sensitivity_block():
     note = (f"\n{TASKS} tasks, seed 1, 5 s limit. RRT-Connect runs once per scene, in the first "
             "run; each row is one AGP run per scene with one setting changed from the scene "
             "file's (the library default where the file sets none). Each cell: AGP checks per "
-            "task / RRT-Connect's (machine-independent; the ranking to read), then (AGP total time "
-            "/ RRT-Connect's, separate processes; AGP's p99 per task; success; database entries "
-            "at the end).\n\n")
+            "task / RRT-Connect's (independent of the machine's speed; the ranking to read), "
+            "then (AGP total time / RRT-Connect's, separate processes; AGP's p99 per task; "
+            "success; database entries at the end).\n\n")
     return (stamp(cmds[:len(SENSITIVITY_SCENES)] + ["... one run per row and scene, --agp "
                                                     "KEY=VALUE"]) + note + "\n".join(rows) + "\n")
 

@@ -6,6 +6,7 @@
 #include <iostream>
 #include <string>
 
+#include "agp/collision/collision_checker.hpp"
 #include "agp/core/error.hpp"
 #include "agp/core/version.hpp"
 #include "commands.hpp"
@@ -13,7 +14,11 @@
 int main(int argc, char** argv) {
   CLI::App app{"agp: attractor guided motion planning for humanoids and robot arms"};
   app.require_subcommand(1);
-  app.set_version_flag("--version", std::string("agp ") + agp::kVersion);
+  // With the collision kernel this CPU gets: the checks that runs count depend on its width.
+  const agp::CollisionKernelInfo kernel = agp::collision_batch_kernel();
+  app.set_version_flag("--version", std::string("agp ") + agp::kVersion + " (collision kernel " +
+                                        kernel.name + ", " + std::to_string(kernel.lanes) +
+                                        " lanes)");
   agp::cli::Runner run;
   agp::cli::add_check_command(app, run);
   agp::cli::add_model_command(app, run);

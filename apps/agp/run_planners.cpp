@@ -275,7 +275,12 @@ std::string machine_description() {
       break;
     }
   }
-  return model + ", " + std::to_string(std::thread::hardware_concurrency()) + " logical cores";
+  // The collision kernel's width beside the CPU: the checks a run counts depend on it
+  // (CollisionCounters).
+  const CollisionKernelInfo kernel = collision_batch_kernel();
+  return model + ", " + std::to_string(std::thread::hardware_concurrency()) +
+         " logical cores, collision kernel " + kernel.name + " (" + std::to_string(kernel.lanes) +
+         " lanes)";
 }
 
 std::string git_revision() {

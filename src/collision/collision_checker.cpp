@@ -880,6 +880,11 @@ void bisection_order(int n, std::vector<int>& order, std::vector<std::pair<int, 
 
 }  // namespace
 
+CollisionKernelInfo collision_batch_kernel() {
+  const collision_detail::BatchKernel& k = collision_detail::batch_kernel();
+  return {k.name, k.lanes};
+}
+
 int CollisionChecker::motion_segments(ConfigView a, ConfigView b) const {
   demand_size(*shared_, a, "motion_segments");
   demand_size(*shared_, b, "motion_segments");

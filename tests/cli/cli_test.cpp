@@ -124,6 +124,30 @@ TEST_F(CliTest, NumbersOutOfRangeNameTheOptionAndTheValue) {
   EXPECT_FALSE(fs::exists(dir_ / "o")) << "a refused bench wrote its folder";
 }
 
+// --version names the collision kernel (its width decides the checks that runs count), and
+// agp bench records the same in summary.json's machine.
+TEST_F(CliTest, VersionAndBenchNameTheCollisionKernel) {
+  const CliRun v = agp({"--version"});
+  ASSERT_EQ(v.exit_code, 0) << v.err;
+  const auto at = v.out.find("collision kernel ");
+  ASSERT_NE(at, std::string::npos) << v.out;
+  const std::string kernel =
+      v.out.substr(at + 17, v.out.find(')', at) - at - 17);  // "avx512, 16 lanes"
+  const auto comma = kernel.find(", ");
+  ASSERT_NE(comma, std::string::npos) << kernel;
+  const std::string name = kernel.substr(0, comma), lanes = kernel.substr(comma + 2);
+  EXPECT_TRUE(lanes == "8 lanes" || lanes == "16 lanes") << lanes;
+  const CliRun b = agp(with({"bench", "--scenario", kScene, "--tasks", "1", "--planners",
+                             "rrtconnect", "--quiet", "--out", (dir_ / "o").string()},
+                            kBudget));
+  ASSERT_EQ(b.exit_code, 0) << b.err;
+  const auto j = nlohmann::json::parse(read_file(dir_ / "o" / "summary.json"));
+  EXPECT_NE(
+      j.at("machine").get<std::string>().find("collision kernel " + name + " (" + lanes + ")"),
+      std::string::npos)
+      << j.at("machine");
+}
+
 TEST_F(CliTest, BadNamesListWhatIsKnown) {
   expect_refused({"plan", "--scenario", kScene, "--planner", "rrt*"},
                  "unknown planner 'rrt*' (known: rrtconnect, agp");

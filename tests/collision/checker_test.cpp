@@ -126,6 +126,11 @@ TEST_F(PendulumEdge, FindsAMidEdgeCollisionInTheFirstBatch) {
   // Bisection order puts t = 1/2 first: one kernel run of one batch (8 configurations, 16 with
   // AVX-512; 19 interior configurations in all).
   const auto width = static_cast<unsigned>(agp::collision_detail::batch_kernel().lanes);
+  // The public description names the same kernel and width (benchmarks record it).
+  const CollisionKernelInfo info = collision_batch_kernel();
+  EXPECT_EQ(static_cast<unsigned>(info.lanes), width);
+  EXPECT_EQ(info.name, agp::collision_detail::batch_kernel().name);
+  EXPECT_TRUE(info.lanes == 8 || info.lanes == 16) << info.lanes;
   EXPECT_EQ(c.counters().motion_checks, 1u);
   EXPECT_EQ(c.counters().motion_configs, width);
   EXPECT_EQ(c.counters().kernel_runs, 1u);

@@ -47,16 +47,20 @@
 
 namespace agp {
 
-// Work done, machine-independent. A planner's "collision checks" are config_checks +
-// motion_configs (agp/planning/concepts.hpp, collision_checks()).
+// Work done, independent of the machine's speed. A planner's "collision checks" are
+// config_checks + motion_configs (agp/planning/concepts.hpp, collision_checks()). An edge is
+// checked a batch of configurations per kernel run and stops at the first run that finds a
+// collision, so motion_configs (and the per-configuration test counts) depend on the batch's
+// width, collision_batch_kernel().lanes: the same on every machine with the same width (16 lanes
+// with AVX-512, 8 otherwise), different between the two. Paths, nodes and iterations never do.
 struct CollisionCounters {
   std::uint64_t config_checks = 0;   // single configurations checked (is_valid, check_many)
   std::uint64_t motion_checks = 0;   // edges checked (is_motion_valid, last_valid)
   std::uint64_t motion_configs = 0;  // configurations checked along those edges
-  std::uint64_t kernel_runs = 0;     // FK + collision kernel runs (1 or 8 configurations each)
+  std::uint64_t kernel_runs = 0;     // FK + collision kernel runs (1 configuration or a batch)
   std::uint64_t link_tests = 0;      // broad phase: link or chunk bounding sphere vs hierarchy
                                      // box, obstacle, link or chunk (docs/collision.md),
-                                     // counted per configuration (x8 for a full batch)
+                                     // counted per configuration (x lanes for a full batch)
   std::uint64_t sphere_tests = 0;    // narrow phase: robot sphere vs primitive or sphere, ditto
 
   CollisionCounters& operator+=(const CollisionCounters& o);
@@ -86,6 +90,16 @@ struct LastValid {
   bool valid = true;      // the whole edge, b included, is valid
   double fraction = 1.0;  // largest checked t with every checked configuration in (0, t] valid
 };
+
+// The batch kernel every checker of this process uses, picked once from what the CPU supports
+// (docs/collision.md; AGP_COLLISION_SIMD=base or avx forces a narrower one): its name ("base",
+// "avx", "avx512") and its width. Benchmarks record it beside the machine, because the checks
+// they count depend on the width (CollisionCounters).
+struct CollisionKernelInfo {
+  std::string name;
+  int lanes = 0;
+};
+CollisionKernelInfo collision_batch_kernel();
 
 // A contact of the sphere model, from the slow reference path (contacts()).
 struct Contact {
