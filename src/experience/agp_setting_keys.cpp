@@ -99,6 +99,17 @@ const AgpSettingKey kAgpSettingKeys[] = {
      [](AgpSettings& s, TaskDatabaseOptions&, double v) {
        s.planning.blocked_uniform_iterations = static_cast<std::uint64_t>(v);
      }},
+    {"algorithm2",
+     "1: Algorithm 2 exactly as the thesis writes it (skip_blocked=0 max_examples=1 "
+     "aim_at_other_root=0 connect_when_uniform=0; keys after it still apply), 0: no change",
+     KeyKind::kFlag, 0,
+     [](AgpSettings& s, TaskDatabaseOptions&, double v) {
+       if (v != 1.0) return;
+       s.planning.skip_blocked = false;
+       s.max_examples = 1;
+       s.planning.after_last = AfterLastAttractor::kUniform;
+       s.planning.connect_when_uniform = false;
+     }},
     {"recycle_iterations",
      "skip_blocked: uniform iterations of a tree that gave every example up before it takes "
      "them again (doubling; 0: never)",

@@ -165,6 +165,28 @@ TEST(ShippedScenarios, AgpSettingsApply) {
     apply_agp_setting("aim_at_other_root=1", literal, literal_db);
     EXPECT_EQ(literal.planning.after_last, AfterLastAttractor::kOtherRoot);
   }
+  // One key for Algorithm 2 as written: the four departures of the defaults undone, the other
+  // settings (a scene's threshold) kept, and keys after it still apply.
+  {
+    AgpSettings a;
+    TaskDatabaseOptions a_db;
+    apply_agp_setting("max_distance=8", a, a_db);
+    ASSERT_TRUE(a.planning.skip_blocked && a.planning.connect_when_uniform && a.max_examples > 1 &&
+                a.planning.after_last == AfterLastAttractor::kOtherRoot);
+    AgpSettings unchanged = a;
+    apply_agp_setting("algorithm2=0", unchanged, a_db);
+    EXPECT_TRUE(unchanged.planning.skip_blocked);
+    EXPECT_EQ(unchanged.max_examples, a.max_examples);
+    apply_agp_setting("algorithm2=1", a, a_db);
+    EXPECT_FALSE(a.planning.skip_blocked);
+    EXPECT_EQ(a.max_examples, 1u);
+    EXPECT_EQ(a.planning.after_last, AfterLastAttractor::kUniform);
+    EXPECT_FALSE(a.planning.connect_when_uniform);
+    EXPECT_EQ(a.comparison.max_distance, 8.0);
+    EXPECT_NO_THROW(a.validate());
+    apply_agp_setting("max_examples=2", a, a_db);
+    EXPECT_EQ(a.max_examples, 2u);
+  }
   try {
     apply_agp_setting("max_distanse=3", settings, db);
     ADD_FAILURE() << "an unknown key was accepted";
