@@ -2,8 +2,7 @@
 // configuration check (valid and invalid configurations separately, and a mix), the same eight
 // (AVX-512: sixteen) at a time (check_many: the SIMD batch path), and one edge check, for
 //   - the humanoid right_arm group in the default bookshelf scene
-//   (scenarios/humanoid_bookshelf.yaml,
-//     22 box obstacles);
+//     (scenarios/humanoid_bookshelf.yaml, 22 box obstacles);
 //   - the Panda in MotionBenchMaker bookshelf_tall problem 1 (scenarios/panda_bookshelf_tall.yaml).
 // Rates are per configuration ("items_per_second"); the counters give the work per configuration
 // (broad-phase link tests, narrow-phase sphere tests), independent of the machine's speed but

@@ -47,9 +47,9 @@ def machine():
     try:
         out = subprocess.run([os.path.join(BIN, "agp"), "--version"], capture_output=True,
                              text=True, check=True).stdout
-        m = re.search(r"collision kernel (\S+), (\d+) lanes", out)
+        m = re.search(r"collision kernel .+ \(\d+ lanes\)", out)  # as agp bench's machine
         if m:
-            desc += f", collision kernel {m.group(1)} ({m.group(2)} lanes)"
+            desc += ", " + m.group(0)
     except (OSError, subprocess.CalledProcessError):
         pass
     return desc

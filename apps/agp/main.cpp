@@ -15,10 +15,8 @@ int main(int argc, char** argv) {
   CLI::App app{"agp: attractor guided motion planning for humanoids and robot arms"};
   app.require_subcommand(1);
   // With the collision kernel this CPU gets: the checks that runs count depend on its width.
-  const agp::CollisionKernelInfo kernel = agp::collision_batch_kernel();
-  app.set_version_flag("--version", std::string("agp ") + agp::kVersion + " (collision kernel " +
-                                        kernel.name + ", " + std::to_string(kernel.lanes) +
-                                        " lanes)");
+  app.set_version_flag("--version", std::string("agp ") + agp::kVersion + ", " +
+                                        agp::collision_batch_kernel().description());
   agp::cli::Runner run;
   agp::cli::add_check_command(app, run);
   agp::cli::add_model_command(app, run);

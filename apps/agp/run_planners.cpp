@@ -277,10 +277,8 @@ std::string machine_description() {
   }
   // The collision kernel's width beside the CPU: the checks a run counts depend on it
   // (CollisionCounters).
-  const CollisionKernelInfo kernel = collision_batch_kernel();
-  return model + ", " + std::to_string(std::thread::hardware_concurrency()) +
-         " logical cores, collision kernel " + kernel.name + " (" + std::to_string(kernel.lanes) +
-         " lanes)";
+  return model + ", " + std::to_string(std::thread::hardware_concurrency()) + " logical cores, " +
+         collision_batch_kernel().description();
 }
 
 std::string git_revision() {

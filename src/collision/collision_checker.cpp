@@ -885,6 +885,10 @@ CollisionKernelInfo collision_batch_kernel() {
   return {k.name, k.lanes};
 }
 
+std::string CollisionKernelInfo::description() const {
+  return "collision kernel " + name + " (" + std::to_string(lanes) + " lanes)";
+}
+
 int CollisionChecker::motion_segments(ConfigView a, ConfigView b) const {
   demand_size(*shared_, a, "motion_segments");
   demand_size(*shared_, b, "motion_segments");

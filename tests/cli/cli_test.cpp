@@ -131,21 +131,14 @@ TEST_F(CliTest, VersionAndBenchNameTheCollisionKernel) {
   ASSERT_EQ(v.exit_code, 0) << v.err;
   const auto at = v.out.find("collision kernel ");
   ASSERT_NE(at, std::string::npos) << v.out;
-  const std::string kernel =
-      v.out.substr(at + 17, v.out.find(')', at) - at - 17);  // "avx512, 16 lanes"
-  const auto comma = kernel.find(", ");
-  ASSERT_NE(comma, std::string::npos) << kernel;
-  const std::string name = kernel.substr(0, comma), lanes = kernel.substr(comma + 2);
-  EXPECT_TRUE(lanes == "8 lanes" || lanes == "16 lanes") << lanes;
+  const std::string kernel = v.out.substr(at, v.out.rfind(')') + 1 - at);  // "... (16 lanes)"
+  EXPECT_TRUE(kernel.ends_with(" (8 lanes)") || kernel.ends_with(" (16 lanes)")) << kernel;
   const CliRun b = agp(with({"bench", "--scenario", kScene, "--tasks", "1", "--planners",
                              "rrtconnect", "--quiet", "--out", (dir_ / "o").string()},
                             kBudget));
   ASSERT_EQ(b.exit_code, 0) << b.err;
   const auto j = nlohmann::json::parse(read_file(dir_ / "o" / "summary.json"));
-  EXPECT_NE(
-      j.at("machine").get<std::string>().find("collision kernel " + name + " (" + lanes + ")"),
-      std::string::npos)
-      << j.at("machine");
+  EXPECT_NE(j.at("machine").get<std::string>().find(kernel), std::string::npos) << j.at("machine");
 }
 
 TEST_F(CliTest, BadNamesListWhatIsKnown) {

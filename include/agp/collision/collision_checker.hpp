@@ -92,12 +92,14 @@ struct LastValid {
 };
 
 // The batch kernel every checker of this process uses, picked once from what the CPU supports
-// (docs/collision.md; AGP_COLLISION_SIMD=base or avx forces a narrower one): its name ("base",
-// "avx", "avx512") and its width. Benchmarks record it beside the machine, because the checks
-// they count depend on the width (CollisionCounters).
+// (docs/collision.md; AGP_COLLISION_SIMD=base or avx forces a narrower one): its name ("avx512",
+// "avx", or the baseline's, e.g. "sse2") and its width. Benchmarks record it beside the machine,
+// because the checks they count depend on the width (CollisionCounters).
 struct CollisionKernelInfo {
   std::string name;
   int lanes = 0;
+  // "collision kernel NAME (LANES lanes)", as agp --version and agp bench's machine print it.
+  std::string description() const;
 };
 CollisionKernelInfo collision_batch_kernel();
 
